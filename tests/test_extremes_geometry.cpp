@@ -307,9 +307,10 @@ TEST(DegenerateGeometry, NonFiniteDataIsAClearError) {
 
 // 3 million indices (a million triangles, all but the box's degenerate): index buffers,
 // Embree's build and the rasteriser take them; degenerate triangles cost the clipper ~20 ns
-// each (LAVAPIPE.md), so the render stays quick. The image is the box's.
+// each (LAVAPIPE.md) per cube face drawn, so few VPLs keep the render quick. The image is the
+// box's.
 TEST(DegenerateGeometry, HugeIndexCountRenders) {
-    RenderSettings s = small(16, 16, 16);
+    RenderSettings s = small(16, 4, 16);
     Image base = renderOrFail(cornellBox(), s);
     Scene scene = cornellBox();
     Primitive& white = scene.meshes[0].primitives[0];

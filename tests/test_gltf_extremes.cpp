@@ -1,7 +1,8 @@
 // Issue 4: malformed glTF at the numeric extremes (non-finite data from the binary buffer,
-// JSON numbers past float's range) and the inputs the libFuzzer target (tests/fuzz/) found,
-// each with the message it must produce. tests/test_gltf.cpp holds the main corpus; these
-// files are written by tests/gltf/make_corpus.py too (the fuzz_* ones are the fuzzer's).
+// JSON numbers past float's range), each with the message it must produce. tests/test_gltf.cpp
+// holds the main corpus; these files are written by tests/gltf/make_corpus.py too. Inputs the
+// libFuzzer target (tests/fuzz/run_fuzz.sh) makes crash belong here, as fuzz_<what>.gltf with
+// their message; its first ~2 h (5e5 executions) found none.
 #include <gtest/gtest.h>
 
 #include <cctype>
