@@ -20,12 +20,11 @@ foreach(src ${IRAD_TEST_SOURCES})
     IRAD_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output"
     IRAD_BIN_PATH="${PROJECT_BINARY_DIR}/bin/irad")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "IRAD_VALIDATION=1")
+  # The CLI tests (test_cli*.cpp) run the sample executable.
+  if(TARGET irad AND name MATCHES "^test_cli")
+    add_dependencies(${name} irad)
+  endif()
 endforeach()
-
-# The CLI tests run the sample executable.
-if(TARGET irad AND TARGET test_cli)
-  add_dependencies(test_cli irad)
-endif()
 
 # Consumer tests: a separate tiny project built against the installed package, the build tree
 # and add_subdirectory(irad).

@@ -57,8 +57,9 @@ TEST(LongRun, DirectionalFloorMillionVplsAccumulation) {
     EXPECT_LE(worst, 1e-4);
 }
 
-// The same with 256 VPLs a pass (--batch 256): 3 907 passes instead of 31 250, so 8x fewer
-// float32 additions into the accumulation image per pixel.
+// The same with 256 VPLs a pass (--batch 256): 3 907 passes. (The default batch of 32 would be
+// 31 250 passes, measured 2.0e-4; the renderer now raises the batch to 245 so that at most
+// 4 096 passes are summed: measured 4.2e-5 above.)
 TEST(LongRun, DirectionalFloorMillionVplsAccumulationBatch256) {
     IRAD_LONG_TEST();
     const int lights = 1000000;

@@ -19,7 +19,7 @@ const char* kMainUsage =
 const char* kRenderUsage =
     "usage: irad render [SCENE] -o OUT.exr [options]\n"
     "  SCENE               .gltf/.glb file, or builtin:cornell-box (default), builtin:furnace,\n"
-    "                      builtin:point-light-sphere\n"
+    "                      builtin:point-light-sphere, builtin:door\n"
     "  -o, --output FILE   OpenEXR output, RGBA float (default cornell.exr)\n"
     "  --png FILE          sRGB preview beside it (default cornell.png when run with no arguments)\n"
     "  --exposure E        preview exposure in stops (default 0)\n"
@@ -30,6 +30,14 @@ const char* kRenderUsage =
     "  --max-bounces B     reflections on the way to the camera; 0: emitters only (default: no limit)\n"
     "  --max-vpls M        VPL budget (default 10 N, which does not bind for rho-bar <= 0.9)\n"
     "  --clamp C           bound G <= 1/(C R)^2, R the scene radius; 0: off (default 0.1)\n"
+    "  --clamp-kind K      geometry: G <= 1/(C R)^2 (default) | distance: d >= C R in G (Mitsuba's)\n"
+    "  --compensate SPP    add back what the clamp removed (Kollig & Keller 2004), traced on the CPU\n"
+    "                      with SPP gather paths per pixel (default 0: off)\n"
+    "  --brdf B            receivers' BRDF: auto (what the materials ask for; default) | diffuse |\n"
+    "                      gltf (Lambert + GGX metallic-roughness); VPLs stay diffuse\n"
+    "  --vpl-placement P   light (Keller's walk; default) | view (resampled from camera sub-paths,\n"
+    "                      Segovia et al. 2006) | prune (drop VPLs no visible point receives) |\n"
+    "                      auto (a pre-pass picks light or view; the log says why)\n"
     "  --shadow-res R      cube shadow-map face size (default 256)\n"
     "  --camera K          which glTF camera (default 0)\n"
     "  --batch K           VPLs shaded per pass (default 32)\n"
@@ -45,9 +53,10 @@ const char* kReferenceUsage =
     "  --width W --height H  image size (default 512 x 512)\n"
     "  --spp S             samples per pixel (default 256)\n"
     "  --max-bounces B     at most B reflections (default: no limit)\n"
+    "  --brdf B            camera-visible surface's BRDF: auto (default) | diffuse | gltf\n"
     "  --camera K --seed S --threads T\n"
     "  --no-cache          neither read nor store the cache\n"
-    "  The image is cached by a content hash of (scene data, size, spp, max bounces, camera, seed,\n"
+    "  The image is cached by a content hash of (scene data, size, spp, max bounces, BRDF, camera, seed,\n"
     "  reference code version) in $IRAD_CACHE_DIR, else $XDG_CACHE_HOME/irad, else ~/.cache/irad;\n"
     "  a later identical request copies the cached image ('reference: cache hit PATH').\n";
 
@@ -124,6 +133,17 @@ std::string integerOption(const char* name, long long lo, long long hi, const st
     return {};
 }
 
+// A named choice (--sampler, --brdf, ...): `parse` gives the value or the reason.
+template <class T>
+Handler choiceOption(Result<T> (*parse)(const std::string&), T& target) {
+    return [parse, &target](const std::string& v) {
+        auto k = parse(v);
+        if (!k) return k.message();
+        target = *k;
+        return std::string();
+    };
+}
+
 // Walks argv: options from the table take one value each; the rest are positionals.
 std::string walkArgs(const std::vector<std::string>& args, const std::map<std::string, Handler>& options,
                      const std::map<std::string, std::function<void()>>& flags, std::vector<std::string>& positionals,
@@ -181,12 +201,11 @@ std::string parseRender(const std::vector<std::string>& args, RenderOptions& out
              if (!parseFloat(v, s.clamp) || s.clamp < 0) return "--clamp expects a number >= 0, got '" + v + "'";
              return std::string();
          })},
-        {"--sampler", chosen("--sampler", [&](const std::string& v) {
-             auto k = parseSampler(v);
-             if (!k) return k.message();
-             s.sampler = *k;
-             return std::string();
-         })},
+        {"--sampler", chosen("--sampler", choiceOption(parseSampler, s.sampler))},
+        {"--clamp-kind", choiceOption(parseClampKind, s.clampKind)},
+        {"--brdf", choiceOption(parseBrdfModel, s.brdf)},
+        {"--vpl-placement", choiceOption(parsePlacement, s.placement)},
+        {"--compensate", [&](const std::string& v) { return integerOption("--compensate", 0, 1 << 20, [&](long long x) { out.compensateSpp = uint32_t(x); }, v); }},
         {"--target-error", [&](const std::string& v) {
              float e;
              if (!parseFloat(v, e) || e <= 0) return "--target-error expects a number > 0, got '" + v + "'";
@@ -221,6 +240,7 @@ std::string parseReference(const std::vector<std::string>& args, ReferenceOption
         {"--camera", [&](const std::string& v) { return integerOption("--camera", 0, 1000000, [&](long long x) { s.camera = int(x); }, v); }},
         {"--seed", [&](const std::string& v) { return integerOption("--seed", 0, INT64_MAX, [&](long long x) { s.seed = uint64_t(x); }, v); }},
         {"--threads", [&](const std::string& v) { return integerOption("--threads", 0, 1024, [&](long long x) { s.threads = unsigned(x); }, v); }},
+        {"--brdf", choiceOption(parseBrdfModel, s.brdf)},
     };
     std::map<std::string, std::function<void()>> flags{{"--no-cache", [&] { out.useCache = false; }}};
     std::vector<std::string> positionals;

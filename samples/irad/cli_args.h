@@ -25,6 +25,9 @@ struct RenderOptions {
     std::optional<double> targetError;
     std::string benchCsv;  // empty: the scene's latest `irad bench` CSV in the cache
     bool sizeGiven = false;
+    // --compensate SPP: add Kollig & Keller's compensation of the clamp, traced with SPP gather
+    // paths per pixel (0: none).
+    uint32_t compensateSpp = 0;
 };
 
 struct ReferenceOptions {

@@ -93,6 +93,32 @@ Status applyTargetError(cli::RenderOptions& opt, const Scene& scene) {
     return {};
 }
 
+// --compensate: Kollig & Keller's estimate of what the clamp removed, traced on the CPU against
+// the same VPLs (the walk is deterministic), added to the rendered image.
+Status addClampCompensation(const Scene& scene, const cli::RenderOptions& opt, Image& image) {
+    if (opt.settings.clamp == 0) {
+        std::fprintf(stderr, "compensation: --clamp 0 clamps nothing; nothing to add\n");
+        return {};
+    }
+    CompensationSettings c;
+    c.samplesPerPixel = opt.compensateSpp;
+    c.seed = opt.settings.seed;
+    CompensationStats stats;
+    cli::ProgressBar bar;
+    auto compensation = renderClampCompensation(scene, opt.settings, c, &stats,
+                                                [&](double f) { bar.update("compensate", f); });
+    bar.finish();
+    if (!compensation) return compensation.status();
+    if (Status s = addCompensation(image, *compensation); !s) return s;
+    std::fprintf(stderr,
+                 "compensation: %u gather paths per pixel, %llu gather rays (%llu within the clamp distance), "
+                 "%llu shadow rays, %.3f s\n",
+                 c.samplesPerPixel, static_cast<unsigned long long>(stats.gatherRays),
+                 static_cast<unsigned long long>(stats.gatherHits), static_cast<unsigned long long>(stats.shadowRays),
+                 stats.seconds);
+    return {};
+}
+
 int runRender(const std::vector<std::string>& args) {
     cli::RenderOptions opt;
     bool help = false;
@@ -118,6 +144,8 @@ int runRender(const std::vector<std::string>& args) {
     bar.finish();
     if (!image) return fail(image.message());
     for (const std::string& line : stats.log.lines) std::fprintf(stderr, "%s\n", line.c_str());
+    if (opt.compensateSpp > 0)
+        if (Status s = addClampCompensation(*scene, opt, *image); !s) return fail(s.message());
     if (Status s = writeExr(*image, opt.output); !s) return fail(s.message());
     if (!opt.png.empty())
         if (Status s = writePng(*image, opt.png, opt.exposure); !s) return fail(s.message());

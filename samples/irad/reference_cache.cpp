@@ -39,6 +39,7 @@ uint64_t referenceKey(uint64_t sceneHash, const ReferenceSettings& s) {
     Hasher h;
     h.text("irad-reference-cache/1").text(referenceCodeVersion());
     h.u64(sceneHash).u64(s.width).u64(s.height).u64(s.samplesPerPixel).i64(s.maxDepth).i64(s.camera).u64(s.seed);
+    h.i64(int64_t(s.brdf));
     return h.digest();
 }
 

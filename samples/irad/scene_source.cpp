@@ -8,9 +8,10 @@ Result<Scene> loadScene(const std::string& name) {
     if (name.empty() || name == "builtin:cornell-box") return cornellBox();
     if (name == "builtin:furnace") return furnaceSphere(0.8f, 1.0f);
     if (name == "builtin:point-light-sphere") return pointLightSphere(0.5f, 3.14159265f);
+    if (name == "builtin:door") return doorScene();
     if (name.rfind("builtin:", 0) == 0)
         return Status::failure("unknown built-in scene '" + name +
-                               "' (builtin:cornell-box, builtin:furnace, builtin:point-light-sphere)");
+                               "' (builtin:cornell-box, builtin:furnace, builtin:point-light-sphere, builtin:door)");
     return loadGltf(name);
 }
 
@@ -83,7 +84,7 @@ uint64_t sceneContentHash(const Scene& scene) {
     for (const Material& m : scene.materials) {
         addVec3(h, m.baseColor);
         addTexture(h, m.baseColorTexture);
-        h.f32(m.metallic);
+        h.f32(m.metallic).f32(m.roughness);
         addTexture(h, m.metallicRoughnessTexture);
         addVec3(h, m.emissive);
         addTexture(h, m.emissiveTexture);

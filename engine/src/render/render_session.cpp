@@ -65,13 +65,23 @@ LightKinds lightKindsOf(const std::vector<Vpl>& vpls) {
     return k;
 }
 
-// Shadow maps held at once: as many VPLs per pass as asked, within the device's layer limit and
-// 512 MiB of depth; fewer when there are few VPLs, so that there are at least kMinPasses passes.
+// Every pass adds its sum into the float32 accumulation image by blending, so each pixel is a
+// sum of P terms rounded P times: the relative error grows like P * 2^-24 in the worst case and
+// about sqrt(P) 2^-24 when roundings cancel. Measured on the 10^6-VPL directional floor
+// (tests/test_extremes_long.cpp): 2.0e-4 at 31 250 passes, 3.5e-5 at 3 907. Keeping P at most
+// 4096 keeps the error under the 1e-4 issue 4 asks for; the batch grows past --batch to get there.
+constexpr uint64_t kMaxPassesForAccuracy = 4096;
+
+// Shadow maps held at once: as many VPLs per pass as asked (more, when that would take more than
+// kMaxPassesForAccuracy passes), within the device's layer limit and 512 MiB of depth; fewer when
+// there are few VPLs, so that there are at least kMinPasses passes.
 uint32_t batchSizeFor(const RenderSettings& s, const VulkanContext& ctx, size_t vplCount) {
     uint64_t byMemory = std::max<uint64_t>(1, (512ull << 20) / shadowSlotBytes(s.shadowResolution));
     uint64_t byLayers = std::max<uint32_t>(1, ctx.properties().limits.maxImageArrayLayers / 6);
     uint64_t byPasses = std::max<uint64_t>(1, (vplCount + kMinPasses - 1) / kMinPasses);
-    return uint32_t(std::min({uint64_t(s.vplsPerBatch), byMemory, byLayers, byPasses}));
+    uint64_t byAccuracy = (vplCount + kMaxPassesForAccuracy - 1) / kMaxPassesForAccuracy;
+    uint64_t wanted = std::max<uint64_t>(s.vplsPerBatch, byAccuracy);
+    return uint32_t(std::min({wanted, byMemory, byLayers, byPasses}));
 }
 
 // Records from one pass's start to the next: at least the batch, rounded so that the byte
@@ -90,9 +100,15 @@ void describeWalk(const SceneGeometry& geometry, const LightSampler& lights, con
                         std::to_string(scene.meshes.size()) + " mesh(es), " + std::to_string(geometry.triangleCount()) +
                         " triangles, " + std::to_string(lights.triangleLightCount()) + " emitting triangles, " +
                         std::to_string(lights.punctualLightCount()) + " punctual lights");
+    // With no diffuse albedo the walk leaves no VPL past the lights themselves; the glTF BRDF
+    // still reflects the direct light specularly, the diffuse model shows only the emitters.
     if (geometry.meanAlbedo() <= 0)
-        log.lines.push_back("warning: every surface has diffuse albedo 0 (metallic, black or glTF's default "
-                            "material, which is fully metallic): only emitters seen directly will show");
+        log.lines.push_back(std::string("warning: every surface has diffuse albedo 0 (metallic, black or glTF's "
+                                        "default material, which is fully metallic): ") +
+                            (usesGltfBrdf(geometry, s.brdf)
+                                 ? "no indirect light; only the direct light's specular reflection and the "
+                                   "emitters seen directly will show"
+                                 : "only emitters seen directly will show"));
     log.lines.push_back("derived: rho-bar " + format(geometry.meanAlbedo()) + " (area-weighted mean albedo" +
                         (geometry.meanAlbedo() > kMaxMeanAlbedo ? ", clamped to " + format(kMaxMeanAlbedo, 6) : "") +
                         "), scene radius " + format(geometry.radius()));
@@ -272,6 +288,15 @@ Status RenderSession::Impl::createPasses(const std::vector<Vpl>& vpls) {
         (geometryClamp   ? "G <= 1/(" + format(settings.clamp) + " R)^2"
          : distanceClamp ? "G = cos cos / max(d, " + format(settings.clamp) + " R)^2"
                          : std::string("off")));
+    if (batch > settings.vplsPerBatch)
+        stats.log.lines.push_back("derived: " + std::to_string(batch) + " VPLs a pass instead of --batch " +
+                                  std::to_string(settings.vplsPerBatch) + ", so that the float32 accumulation " +
+                                  "sums at most " + std::to_string(kMaxPassesForAccuracy) + " passes");
+    else if (passes > kMaxPassesForAccuracy)
+        stats.log.lines.push_back("warning: " + std::to_string(passes) + " passes sum into the float32 " +
+                                  "accumulation (shadow-map memory limits the batch to " + std::to_string(batch) +
+                                  "): expect a relative rounding error of about " +
+                                  format(double(passes) * 6e-9, 2) + "; a lower --shadow-res allows larger batches");
     stats.log.lines.push_back(
         std::string("built: ") + std::to_string(passes) + " passes of up to " + std::to_string(batch) + " VPLs, " +
         std::to_string(faces) + " shadow faces; shading for" + (kinds.surface ? " surface VPLs (5-face cubes)" : "") +

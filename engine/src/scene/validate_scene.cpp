@@ -71,7 +71,8 @@ private:
         for (size_t m = 0; m < scene_.materials.size(); ++m) {
             const Material& material = scene_.materials[m];
             const std::string who = describe("material", m, material.name);
-            if (!isFinite(material.baseColor) || !isFinite(material.metallic) || !isFinite(material.emissive) ||
+            if (!isFinite(material.baseColor) || !isFinite(material.metallic) ||
+                !isFinite(material.roughness) || !isFinite(material.emissive) ||
                 !isFinite(material.emissiveStrength))
                 return fail(who + " has a non-finite factor");
             if (!isNonNegative(material.emissive) || material.emissiveStrength < 0)
