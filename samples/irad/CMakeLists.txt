@@ -1,4 +1,4 @@
-add_executable(irad main.cpp cli_args.cpp scene_source.cpp reference_cache.cpp bench.cpp bench_csv.cpp plot.cpp)
+add_executable(irad main.cpp cli_args.cpp animate.cpp scene_source.cpp reference_cache.cpp bench.cpp bench_csv.cpp plot.cpp)
 target_link_libraries(irad PRIVATE irad::engine)
 target_compile_options(irad PRIVATE -Wall -Wextra)
 
@@ -22,10 +22,12 @@ add_custom_command(
 target_sources(irad PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated/reference_version.h)
 target_include_directories(irad PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
-# test_bench runs this executable (tests/ is configured after samples/, hence the deferral).
+# test_bench and test_cli_animate run this executable (tests/ is configured after samples/, hence the deferral).
 cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL _irad_bench_test_depends)
 function(_irad_bench_test_depends)
-  if(TARGET test_bench)
-    add_dependencies(test_bench irad)
-  endif()
+  foreach(test test_bench test_cli_animate)
+    if(TARGET ${test})
+      add_dependencies(${test} irad)
+    endif()
+  endforeach()
 endfunction()

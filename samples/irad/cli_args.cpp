@@ -16,6 +16,7 @@ const char* kMainUsage =
     "  reference  converged CPU path-traced reference of the same scene\n"
     "  compare    error of an image against a reference (SPEC section 3)\n"
     "  bench      speed versus accuracy: sweep the settings, measure, plot, pick a target error\n"
+    "  animate    frames of an animated scene over time (Keller's dynamic instant radiosity)\n"
     "Run 'irad <command> --help' for a command's options.\n";
 
 const char* kRenderUsage =
@@ -48,6 +49,7 @@ const char* kReferenceUsage =
     "  --spp S             samples per pixel (default 256)\n"
     "  --max-bounces B     at most B reflections (default: no limit)\n"
     "  --camera K --seed S --threads T\n"
+    "  --time T            pose an animated scene at T seconds first (default: as loaded, the rest pose)\n"
     "  --no-cache          neither read nor store the cache\n"
     "  The image is cached by a content hash of (scene data, size, spp, max bounces, camera, seed,\n"
     "  reference code version) in $IRAD_CACHE_DIR, else $XDG_CACHE_HOME/irad, else ~/.cache/irad;\n"
@@ -161,6 +163,12 @@ std::string parseReference(const std::vector<std::string>& args, ReferenceOption
         {"--camera", [&](const std::string& v) { return integerOption("--camera", 0, 1000000, [&](long long x) { s.camera = int(x); }, v); }},
         {"--seed", [&](const std::string& v) { return integerOption("--seed", 0, INT64_MAX, [&](long long x) { s.seed = uint64_t(x); }, v); }},
         {"--threads", [&](const std::string& v) { return integerOption("--threads", 0, 1024, [&](long long x) { s.threads = unsigned(x); }, v); }},
+        {"--time", [&](const std::string& v) {
+             float t;
+             if (!parseFloat(v, t)) return "--time expects a number of seconds, got '" + v + "'";
+             out.time = t;
+             return std::string();
+         }},
     };
     std::map<std::string, std::function<void()>> flags{{"--no-cache", [&] { out.useCache = false; }}};
     std::vector<std::string> positionals;

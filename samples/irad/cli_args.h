@@ -32,6 +32,7 @@ struct ReferenceOptions {
     std::string output;
     bool validation = false;
     bool useCache = true;
+    std::optional<double> time;  // --time: pose the scene at this time first (irad/animation.h)
     ReferenceSettings settings;
 };
 

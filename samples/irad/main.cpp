@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "animate.h"
 #include "bench.h"
 #include "bench_csv.h"
 #include "cli_args.h"
@@ -142,6 +143,8 @@ int runReference(const std::vector<std::string>& args) {
     }
     auto scene = loadScene(opt.scene);
     if (!scene) return fail(scene.message());
+    if (opt.time)
+        if (Status s = poseScene(*scene, *opt.time); !s) return fail(s.message());
     cli::ProgressBar bar;
     auto image = cli::cachedReference(
         *scene, cli::sceneDisplayName(opt.scene), opt.settings, opt.useCache, [&](double f) { bar.update("trace", f); },
@@ -219,5 +222,6 @@ static int runCommandLine(int argc, char** argv) {
     if (command == "reference") return runReference(args);
     if (command == "compare") return runCompare(args);
     if (command == "bench") return runBench(args);
+    if (command == "animate") return irad::cli::runAnimate(args);
     return usageError("unknown command '" + command + "'", irad::cli::kMainUsage);
 }

@@ -9,7 +9,8 @@
 
 namespace irad::cli {
 
-// "" or builtin:cornell-box, builtin:furnace, builtin:point-light-sphere, or a .gltf/.glb file.
+// "" or builtin:cornell-box, builtin:furnace, builtin:point-light-sphere,
+// builtin:animated-cornell-box (animatedCornellBox(), a 4 s animation), or a .gltf/.glb file.
 Result<Scene> loadScene(const std::string& name);
 
 // The name a scene goes by in logs, CSV files and cache file names: "builtin:cornell-box" for "".

@@ -1,0 +1,36 @@
+// `irad animate`: renders the frames of an animated (or static) scene with Keller's dynamic
+// instant radiosity (irad/dynamic.h): frame k shows the scene at time start + k / fps, one
+// generation of M light paths is re-traced per frame and the last F frames are superposed.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "irad/dynamic.h"
+
+namespace irad::cli {
+
+struct AnimateOptions {
+    std::string scene;   // as for render: empty is the built-in Cornell box
+    std::string output;  // EXR file pattern with one %d conversion, e.g. out_%04d.exr
+    std::string png;     // PNG preview pattern; empty: none
+    float exposure = 0;
+    uint32_t frames = 48;
+    float fps = 24;
+    float start = 0;  // scene time of frame 0, seconds
+    bool validation = false;
+    DynamicSettings settings;  // render.*, pathsPerFrame (M, default 16), framesOfHistory (F, 0: l_max)
+};
+
+// Empty on success, else a one-line reason; `help` is set for --help. The options shared with
+// `irad render` (size, sampler, seed, max bounces, clamp, shadow resolution, camera, batch)
+// are parsed by parseRender, so both commands take and check them alike.
+std::string parseAnimate(const std::vector<std::string>& args, AnimateOptions& out, bool& help);
+
+// The subcommand: 0 on success, 2 for a usage error, 1 for any other failure (one line).
+int runAnimate(const std::vector<std::string>& args);
+
+extern const char* kAnimateUsage;
+
+}  // namespace irad::cli
