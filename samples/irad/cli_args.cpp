@@ -6,6 +6,8 @@
 #include <functional>
 #include <map>
 
+#include "arg_parsing.h"
+
 namespace irad::cli {
 
 const char* kMainUsage =
@@ -14,12 +16,13 @@ const char* kMainUsage =
     "  reference  converged CPU path-traced reference of the same scene\n"
     "  compare    error of an image against a reference (SPEC section 3)\n"
     "  bench      speed versus accuracy: sweep the settings, measure, plot, pick a target error\n"
+    "  animate    frames of an animated scene over time (Keller's dynamic instant radiosity)\n"
     "Run 'irad <command> --help' for a command's options.\n";
 
 const char* kRenderUsage =
     "usage: irad render [SCENE] -o OUT.exr [options]\n"
     "  SCENE               .gltf/.glb file, or builtin:cornell-box (default), builtin:furnace,\n"
-    "                      builtin:point-light-sphere, builtin:door\n"
+    "                      builtin:point-light-sphere, builtin:door, builtin:animated-cornell-box\n"
     "  -o, --output FILE   OpenEXR output, RGBA float (default cornell.exr)\n"
     "  --png FILE          sRGB preview beside it (default cornell.png when run with no arguments)\n"
     "  --exposure E        preview exposure in stops (default 0)\n"
@@ -55,6 +58,7 @@ const char* kReferenceUsage =
     "  --max-bounces B     at most B reflections (default: no limit)\n"
     "  --brdf B            camera-visible surface's BRDF: auto (default) | diffuse | gltf\n"
     "  --camera K --seed S --threads T\n"
+    "  --time T            pose an animated scene at T seconds first (default: as loaded, the rest pose)\n"
     "  --no-cache          neither read nor store the cache\n"
     "  The image is cached by a content hash of (scene data, size, spp, max bounces, BRDF, camera, seed,\n"
     "  reference code version) in $IRAD_CACHE_DIR, else $XDG_CACHE_HOME/irad, else ~/.cache/irad;\n"
@@ -97,79 +101,6 @@ const char* kBenchUsage =
     "  --from CSV            with --target-error: no sweep, choose from this CSV (rows at --width x\n"
     "                        --height if given, else at the CSV's largest size)\n"
     "  --validation          enable the Vulkan validation layer (also IRAD_VALIDATION=1)\n";
-
-namespace {
-
-// Whole-string numeric parsing with range checks: "12abc", "", "1e99" for an int all fail.
-bool parseInteger(const std::string& text, long long lo, long long hi, long long& out) {
-    if (text.empty()) return false;
-    errno = 0;
-    char* end = nullptr;
-    long long v = std::strtoll(text.c_str(), &end, 10);
-    if (errno || *end != '\0' || v < lo || v > hi) return false;
-    out = v;
-    return true;
-}
-
-bool parseFloat(const std::string& text, float& out) {
-    if (text.empty()) return false;
-    errno = 0;
-    char* end = nullptr;
-    float v = std::strtof(text.c_str(), &end);
-    if (errno || *end != '\0' || !std::isfinite(v)) return false;
-    out = v;
-    return true;
-}
-
-using Handler = std::function<std::string(const std::string&)>;
-
-std::string integerOption(const char* name, long long lo, long long hi, const std::function<void(long long)>& set,
-                          const std::string& value) {
-    long long v;
-    if (!parseInteger(value, lo, hi, v))
-        return std::string(name) + " expects an integer in " + std::to_string(lo) + ".." + std::to_string(hi) +
-               ", got '" + value + "'";
-    set(v);
-    return {};
-}
-
-// A named choice (--sampler, --brdf, ...): `parse` gives the value or the reason.
-template <class T>
-Handler choiceOption(Result<T> (*parse)(const std::string&), T& target) {
-    return [parse, &target](const std::string& v) {
-        auto k = parse(v);
-        if (!k) return k.message();
-        target = *k;
-        return std::string();
-    };
-}
-
-// Walks argv: options from the table take one value each; the rest are positionals.
-std::string walkArgs(const std::vector<std::string>& args, const std::map<std::string, Handler>& options,
-                     const std::map<std::string, std::function<void()>>& flags, std::vector<std::string>& positionals,
-                     bool& help) {
-    for (size_t i = 0; i < args.size(); ++i) {
-        const std::string& a = args[i];
-        if (a == "-h" || a == "--help") {
-            help = true;
-            return {};
-        }
-        if (auto f = flags.find(a); f != flags.end()) {
-            f->second();
-            continue;
-        }
-        if (auto o = options.find(a); o != options.end()) {
-            if (i + 1 >= args.size()) return a + " needs a value";
-            if (std::string e = o->second(args[++i]); !e.empty()) return e;
-            continue;
-        }
-        if (a.size() > 1 && a[0] == '-') return "unknown option '" + a + "'";
-        positionals.push_back(a);
-    }
-    return {};
-}
-
-}  // namespace
 
 std::string parseRender(const std::vector<std::string>& args, RenderOptions& out, bool& help) {
     RenderSettings& s = out.settings;
@@ -241,6 +172,12 @@ std::string parseReference(const std::vector<std::string>& args, ReferenceOption
         {"--seed", [&](const std::string& v) { return integerOption("--seed", 0, INT64_MAX, [&](long long x) { s.seed = uint64_t(x); }, v); }},
         {"--threads", [&](const std::string& v) { return integerOption("--threads", 0, 1024, [&](long long x) { s.threads = unsigned(x); }, v); }},
         {"--brdf", choiceOption(parseBrdfModel, s.brdf)},
+        {"--time", [&](const std::string& v) {
+             float t;
+             if (!parseFloat(v, t)) return "--time expects a number of seconds, got '" + v + "'";
+             out.time = t;
+             return std::string();
+         }},
     };
     std::map<std::string, std::function<void()>> flags{{"--no-cache", [&] { out.useCache = false; }}};
     std::vector<std::string> positionals;
