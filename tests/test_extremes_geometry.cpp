@@ -16,8 +16,11 @@ using namespace irad::test;
 
 namespace {
 
+// Unclamped unless a test says otherwise: the extremes must hold for the unbiased estimator,
+// whose 1 / d^2 singularity the default clamp would hide.
 RenderSettings small(uint32_t size, uint32_t paths, uint32_t shadowRes = 64) {
     RenderSettings s;
+    s.clamp = 0;
     s.width = s.height = size;
     s.paths = paths;
     s.shadowResolution = shadowRes;
@@ -322,7 +325,10 @@ TEST(DegenerateGeometry, HugeIndexCountRenders) {
 // A zero scale in an instance transform (legal in glTF: it hides a node) flattens the mesh;
 // the horizontal faces keep their area, the light among them. Normals used to come from the
 // inverse transform (Inf/NaN for a singular one) and the walk's NaN rays tripped an Embree
-// assertion (abort); now the box renders as a flat, lit floor.
+// assertion (abort). Now it renders, and correctly black: the flattened light still faces
+// down, away from everything, and lies in the plane of the floor (cos = 0), so nothing is lit,
+// while the camera, 17 cm above the plane, sees it as a band at the bottom of the image
+// (measured: alpha sums to 25 of 256 pixels at 16^2).
 TEST(DegenerateGeometry, SingularInstanceTransformRenders) {
     Scene scene = cornellBox();
     scene.instances[0].transform =
@@ -331,6 +337,13 @@ TEST(DegenerateGeometry, SingularInstanceTransformRenders) {
     Image image = renderOrFail(scene, small(16, 64, 16));
     ASSERT_FALSE(image.rgba.empty());
     EXPECT_TRUE(allFinite(image));
+    double radiance = 0, covered = 0;
+    for (size_t i = 0; i < image.rgba.size(); i += 4) {
+        radiance += image.rgba[i] + image.rgba[i + 1] + image.rgba[i + 2];
+        covered += image.rgba[i + 3];
+    }
+    EXPECT_LT(radiance, 1e-6);
+    EXPECT_GT(covered, 0.05 * image.width * image.height) << "the flattened box should cover the image's bottom";
 }
 
 // ---------------------------------------------------------------------------------------------
