@@ -30,6 +30,7 @@ layout(push_constant) uniform Push {
     float mapRadius;       // half-width of a directional light's orthographic map
     float minDistance2;    // the distance clamp: d^2 >= this in G; 0: off
     vec4 sceneCenter;
+    float nearPlane;       // the cube maps' near plane
 } pc;
 
 layout(location = 0) out vec4 outColor;
@@ -37,12 +38,18 @@ layout(location = 0) out vec4 outColor;
 // Shadow test against the VPL's cube map, in the map's own frame. The receiver is pushed off
 // its surface by 1.5 texel footprints at that distance (normal offset), and the comparison
 // allows one more, so the bias scales with the scene and with the shadow resolution.
+// The map stores near / ma of the nearest occluder (ma: distance along the face's major axis;
+// 0 where nothing was drawn, shadow.vert). The slack of one footprint along the ray is
+// footprint * ma / |d| along the major axis, so the test is the radial one
+// |d| - footprint <= occluder distance, written without a division.
 float cubeVisibility(GpuVpl v, vec3 x, vec3 n) {
     float footprint = distance(x, v.position.xyz) * pc.texelAngle;
     vec3 d = x + n * (1.5 * footprint) - v.position.xyz;
     vec3 local = vec3(dot(d, v.tangent.xyz), dot(d, v.bitangent.xyz), dot(d, v.axis.xyz));
     float stored = texture(shadowCubes, vec4(local, float(v.info.y))).r;
-    return (length(d) - footprint) * pc.invFar <= stored ? 1.0 : 0.0;
+    vec3 a = abs(local);
+    float ma = max(max(a.x, a.y), a.z);
+    return ma * (1.0 - footprint / length(d)) * stored <= pc.nearPlane ? 1.0 : 0.0;
 }
 
 float directionalVisibility(GpuVpl v, vec3 x, vec3 n) {
@@ -50,9 +57,9 @@ float directionalVisibility(GpuVpl v, vec3 x, vec3 n) {
     vec3 p = x + n * (1.5 * footprint);
     vec3 c = p - pc.sceneCenter.xyz;
     vec2 uv = vec2(dot(c, v.tangent.xyz), dot(c, v.bitangent.xyz)) / pc.mapRadius * 0.5 + 0.5;
-    float stored = texture(shadowLayers, vec3(uv, float(6u * v.info.y))).r;
+    float stored = texture(shadowLayers, vec3(uv, float(6u * v.info.y))).r;  // 1 - depth / far
     float depth = dot(p - v.position.xyz, v.axis.xyz) - footprint;
-    return depth * pc.invFar <= stored ? 1.0 : 0.0;
+    return stored <= 1.0 - depth * pc.invFar ? 1.0 : 0.0;
 }
 
 float spotFalloff(float cosAngle, float cosInner, float cosOuter) {

@@ -15,9 +15,6 @@ layout(push_constant) uniform Push {
     vec4 sceneCenter;
 } pc;
 
-layout(location = 0) out vec3 worldPosition;
-layout(location = 1) flat out uint vplIndex;
-
 // Cube face f of a map sees local direction r as x = sc, y = tc, w = |ma| (the Vulkan spec's
 // "Cube Map Face Selection" table), so a lookup with the same direction lands on this texel.
 // Axes and signs of (sc, tc, ma) for +X, -X, +Y, -Y, +Z, -Z:
@@ -29,13 +26,17 @@ const vec3 kFaceSigns[6] = vec3[](vec3(-1, -1, 1), vec3(1, -1, -1), vec3(1, 1, 1
 // One instance per (VPL, face) of the batch: gl_Layer sends it to its face (multiview renders
 // wrong cube maps on lavapipe, see shared/LAVAPIPE.md). Faces a VPL does not need are culled
 // here: every vertex behind w = 0 clips the whole triangle, which costs ~20 ns a triangle.
+//
+// The depth is the rasteriser's own (no fragment shader, which halves the cost of a map on
+// lavapipe), stored so that nearer is larger (the pass tests GREATER against a clear of 0):
+// cube faces hold reversed-Z near / ma, ma the distance along the face's major axis, which
+// float resolves to the same relative precision at every distance; directional maps hold
+// 1 - (distance along the light) / far. shade.frag decodes both.
 void main() {
     uint slot = uint(gl_InstanceIndex) / 6u;
     int face = gl_InstanceIndex % 6;
     GpuVpl v = vpls[slot];
     vec4 world = pc.model * vec4(inPosition, 1.0);
-    worldPosition = world.xyz;
-    vplIndex = slot;
     gl_Layer = int(slot) * 6 + face;
     uint kind = v.info.x;
     bool needed = kind == kDirectional ? face == 0 : !(kind == kSurface && v.info.z == 0u && face == 5);
@@ -47,7 +48,7 @@ void main() {
         // Orthographic over the bounding sphere's disk, depth along the light.
         vec3 c = world.xyz - pc.sceneCenter.xyz;
         gl_Position = vec4(dot(c, v.tangent.xyz) / pc.mapRadius, dot(c, v.bitangent.xyz) / pc.mapRadius,
-                           dot(world.xyz - v.position.xyz, v.axis.xyz) * pc.invFar, 1.0);
+                           1.0 - dot(world.xyz - v.position.xyz, v.axis.xyz) * pc.invFar, 1.0);
         return;
     }
     vec3 d = world.xyz - v.position.xyz;
@@ -55,7 +56,6 @@ void main() {
     ivec3 a = kFaceAxes[face];
     vec3 s = kFaceSigns[face];
     float ma = s.z * r[a.z];
-    // z = |ma| - near clips at the near plane and never at the far side (the fragment shader
-    // writes the depth).
-    gl_Position = vec4(s.x * r[a.x], s.y * r[a.y], ma - pc.nearPlane, ma);
+    // z / w = near / ma: z <= w clips at the near plane, and nothing is clipped far away.
+    gl_Position = vec4(s.x * r[a.x], s.y * r[a.y], pc.nearPlane, ma);
 }

@@ -15,8 +15,8 @@ namespace irad {
 inline constexpr float kShadowNear = 1e-5f;
 
 struct ShadowFrame {
-    float nearPlane = 0;  // cube faces clip closer geometry
-    float invFar = 1;     // depth is stored as distance * invFar in [0, 1]
+    float nearPlane = 0;  // cube faces clip closer geometry and store near / (major-axis distance)
+    float invFar = 1;     // directional maps store 1 - distance * invFar, in [0, 1]
     glm::vec3 sceneCenter{0};
     float sceneRadius = 1;
 };

@@ -138,7 +138,7 @@ Result<OwnedPipeline> createGraphicsPipeline(const VulkanContext& ctx, const Gra
     dynamic.pDynamicStates = dynamics;
 
     VkGraphicsPipelineCreateInfo info{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
-    info.stageCount = 2;
+    info.stageCount = d.fragment ? 2 : 1;  // depth-only pipelines have no fragment shader
     info.pStages = stages;
     info.pVertexInputState = &vertexInput;
     info.pInputAssemblyState = &assembly;

@@ -79,7 +79,7 @@ struct VertexInput {
 };
 
 struct GraphicsPipelineDesc {
-    VkShaderModule vertex = VK_NULL_HANDLE, fragment = VK_NULL_HANDLE;
+    VkShaderModule vertex = VK_NULL_HANDLE, fragment = VK_NULL_HANDLE;  // fragment null: depth only
     const VkSpecializationInfo* fragmentSpecialization = nullptr;
     VertexInput vertexInput;
     VkPipelineLayout layout = VK_NULL_HANDLE;

@@ -256,6 +256,7 @@ Status RenderSession::Impl::createPasses(const std::vector<Vpl>& vpls) {
     push.emissionWeight = 1.0f / float(passes);
     push.texelAngle = 2.0f / float(settings.shadowResolution);
     push.invFar = frame.invFar;
+    push.nearPlane = frame.nearPlane;
     const bool geometryClamp = settings.clamp > 0 && settings.clampKind == ClampKind::GeometryTerm;
     const bool distanceClamp = settings.clamp > 0 && settings.clampKind == ClampKind::Distance;
     push.maxGeometryTerm = geometryClamp ? 1.0f / std::pow(settings.clamp * geometry->radius(), 2.0f) : 0.0f;

@@ -27,6 +27,7 @@ struct ShadingPush {
     float mapRadius = 1;
     float minDistance2 = 0;     // ClampKind::Distance: G = cos cos / max(d^2, this); 0: off
     glm::vec4 sceneCenter{0};
+    float nearPlane = 0;        // the cube maps store near / (major-axis distance)
 };
 
 class ShadingPass {

@@ -1,6 +1,5 @@
 #include "render/shadow_pass.h"
 
-#include "irad_shaders/shadow.frag.spv.h"
 #include "irad_shaders/shadow.vert.spv.h"
 
 namespace irad {
@@ -45,26 +44,22 @@ Result<std::unique_ptr<ShadowPass>> ShadowPass::create(const VulkanContext& ctx,
     pass->framebuffer_ = OwnedFramebuffer(ctx.device(), framebuffer);
 
     auto setLayout = createSetLayout(
-        ctx, {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT}});
+        ctx, {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC, VK_SHADER_STAGE_VERTEX_BIT}});
     if (!setLayout) return setLayout.status();
     pass->setLayout_ = std::move(*setLayout);
-    auto layout = createPipelineLayout(ctx, {pass->setLayout_.get()}, sizeof(ShadowPush),
-                                       VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT);
+    auto layout = createPipelineLayout(ctx, {pass->setLayout_.get()}, sizeof(ShadowPush), VK_SHADER_STAGE_VERTEX_BIT);
     if (!layout) return layout.status();
     pass->layout_ = std::move(*layout);
     auto vs = createShader(ctx, shadow_vert, sizeof(shadow_vert));
-    auto fs = createShader(ctx, shadow_frag, sizeof(shadow_frag));
     if (!vs) return vs.status();
-    if (!fs) return fs.status();
     GraphicsPipelineDesc pd;
-    pd.vertex = vs->get();
-    pd.fragment = fs->get();
+    pd.vertex = vs->get();  // no fragment shader: the rasteriser writes the depth (shadow.vert)
     pd.vertexInput.stride = kVertexStride;
     pd.vertexInput.attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0}};
     pd.layout = pass->layout_.get();
     pd.renderPass = pass->renderPass_.get();
     pd.depthTest = true;
-    pd.depthCompare = VK_COMPARE_OP_LESS;
+    pd.depthCompare = VK_COMPARE_OP_GREATER;  // nearer is larger
     auto pipeline = createGraphicsPipeline(ctx, pd);
     if (!pipeline) return pipeline.status();
     pass->pipeline_ = std::move(*pipeline);
@@ -80,7 +75,7 @@ Result<std::unique_ptr<ShadowPass>> ShadowPass::create(const VulkanContext& ctx,
 void ShadowPass::record(VkCommandBuffer cmd, const GpuScene& scene, uint32_t vplOffset, uint32_t vplCount,
                         const ShadowFrame& frame) const {
     VkClearValue clear{};
-    clear.depthStencil.depth = 1.0f;
+    clear.depthStencil.depth = 0.0f;  // nothing drawn: infinitely far
     VkRenderPassBeginInfo begin{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
     begin.renderPass = renderPass_.get();
     begin.framebuffer = framebuffer_.get();
@@ -97,8 +92,7 @@ void ShadowPass::record(VkCommandBuffer cmd, const GpuScene& scene, uint32_t vpl
     for (const Draw& d : scene.draws()) {
         if (vplCount == 0) break;  // an emission-only pass still clears the maps it samples
         ShadowPush push{d.model, frame.nearPlane, frame.invFar, frame.sceneRadius, 0.0f, glm::vec4(frame.sceneCenter, 0)};
-        vkCmdPushConstants(cmd, layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
-                           sizeof(push), &push);
+        vkCmdPushConstants(cmd, layout_.get(), VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(push), &push);
         VkDeviceSize offset = 0;
         vkCmdBindVertexBuffers(cmd, 0, 1, &d.vertices, &offset);
         vkCmdBindIndexBuffer(cmd, d.indices, 0, VK_INDEX_TYPE_UINT32);
