@@ -11,7 +11,7 @@ layout(push_constant) uniform Push {
     float nearPlane;
     float invFar;
     float mapRadius;
-    float pad;
+    uint firstSlot;  // the render pass's framebuffer starts at this slot's face 0
     vec4 sceneCenter;
 } pc;
 
@@ -23,9 +23,10 @@ const ivec3 kFaceAxes[6] = ivec3[](ivec3(2, 1, 0), ivec3(2, 1, 0), ivec3(0, 2, 1
 const vec3 kFaceSigns[6] = vec3[](vec3(-1, -1, 1), vec3(1, -1, -1), vec3(1, 1, 1), vec3(1, -1, -1), vec3(1, -1, 1),
                                   vec3(-1, -1, -1));
 
-// One instance per (VPL, face) of the batch: gl_Layer sends it to its face (multiview renders
-// wrong cube maps on lavapipe, see shared/LAVAPIPE.md). Faces a VPL does not need are culled
-// here: every vertex behind w = 0 clips the whole triangle, which costs ~20 ns a triangle.
+// Instance 6 slot + face draws one face of the VPL in `slot`, into its own 6-layer framebuffer:
+// gl_Layer sends it to the face (multiview renders wrong cube maps on lavapipe, see
+// shared/LAVAPIPE.md). Faces a VPL does not need are culled here: every vertex behind w = 0
+// clips the whole triangle, which costs ~20 ns a triangle.
 //
 // The depth is the rasteriser's own (no fragment shader, which halves the cost of a map on
 // lavapipe), stored so that nearer is larger (the pass tests GREATER against a clear of 0):
@@ -37,7 +38,7 @@ void main() {
     int face = gl_InstanceIndex % 6;
     GpuVpl v = vpls[slot];
     vec4 world = pc.model * vec4(inPosition, 1.0);
-    gl_Layer = int(slot) * 6 + face;
+    gl_Layer = int(slot - pc.firstSlot) * 6 + face;
     uint kind = v.info.x;
     bool needed = kind == kDirectional ? face == 0 : !(kind == kSurface && v.info.z == 0u && face == 5);
     if (!needed) {

@@ -44,6 +44,7 @@ using OwnedSetLayout = VkOwned<VkDescriptorSetLayout, &vkDestroyDescriptorSetLay
 using OwnedDescriptorPool = VkOwned<VkDescriptorPool, &vkDestroyDescriptorPool>;
 using OwnedRenderPass = VkOwned<VkRenderPass, &vkDestroyRenderPass>;
 using OwnedFramebuffer = VkOwned<VkFramebuffer, &vkDestroyFramebuffer>;
+using OwnedImageView = VkOwned<VkImageView, &vkDestroyImageView>;
 using OwnedSampler = VkOwned<VkSampler, &vkDestroySampler>;
 
 Result<OwnedShader> createShader(const VulkanContext& ctx, const uint32_t* code, size_t bytes);

@@ -225,7 +225,8 @@ Status RenderSession::Impl::createPasses(const std::vector<Vpl>& vpls) {
     if (!cameras) return cameras.status();
     cameraBuffer = std::move(*cameras);
     writeCameras();
-    auto sp = ShadowPass::create(*ctx, settings.shadowResolution, batch, vplSetup->records(), passBytes);
+    auto sp = ShadowPass::create(*ctx, settings.shadowResolution, batch,
+                                 shadowSlotsPerRenderPass(gpuScene->draws().size()), vplSetup->records(), passBytes);
     if (!sp) return sp.status();
     shadow = std::move(*sp);
     // The glTF BRDF's G-buffer target and shading variant exist only when the scene (or
@@ -311,8 +312,11 @@ uint32_t RenderSession::Impl::vplsInPass(uint32_t pass) const {
 }
 
 void RenderSession::Impl::recordPassRange(VkCommandBuffer target, uint32_t first, uint32_t n, bool timestamps) {
-    if (!vplsReady) vplSetup->record(target, geometry->center(), geometry->radius());
-    vplsReady = true;
+    if (!setupRecorded) {
+        vplSetup->record(target, geometry->center(), geometry->radius());
+        shadow->recordInitialLayout(target);
+    }
+    setupRecorded = true;
     if (first == 0) shading->recordClear(target);
     for (uint32_t b = 0; b < n; ++b) {
         uint32_t step = first + b, pass = order[step];

@@ -58,7 +58,7 @@ struct RenderSession::Impl {
     uint32_t batch = 1, passes = 1, passStride = 1, done = 0;
     std::vector<uint32_t> order;  // passes in the order they are rendered
     uint64_t jitterOffset = 0;    // see beginWithVpls
-    bool vplsReady = false;
+    bool setupRecorded = false;
     std::shared_ptr<GpuScene> gpuScene;  // shared between the frames of a dynamic rendering
     std::unique_ptr<VplSetupPass> vplSetup;
     GpuBuffer cameraBuffer;

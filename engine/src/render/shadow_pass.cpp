@@ -1,19 +1,53 @@
 #include "render/shadow_pass.h"
 
+#include <algorithm>
+
 #include "irad_shaders/shadow.vert.spv.h"
 
 namespace irad {
 
 struct ShadowPush {
     glm::mat4 model;
-    float nearPlane, invFar, mapRadius, pad;
+    float nearPlane, invFar, mapRadius;
+    uint32_t firstSlot;  // of the render pass: its framebuffer's layer 0
     glm::vec4 sceneCenter;
 };
 
+namespace {
+
+// The 6 layers of each of `count` slots from `first`, as the attachment of one render pass.
+Result<OwnedImageView> slotsView(const VulkanContext& ctx, VkImage image, uint32_t first, uint32_t count) {
+    VkImageViewCreateInfo info{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+    info.image = image;
+    info.viewType = VK_IMAGE_VIEW_TYPE_2D_ARRAY;
+    info.format = VK_FORMAT_D32_SFLOAT;
+    info.subresourceRange = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 6 * first, 6 * count};
+    VkImageView view = VK_NULL_HANDLE;
+    IRAD_VK_TRY(vkCreateImageView(ctx.device(), &info, nullptr, &view));
+    return OwnedImageView(ctx.device(), view);
+}
+
+Result<OwnedFramebuffer> slotsFramebuffer(const VulkanContext& ctx, VkRenderPass renderPass, VkImageView view,
+                                          uint32_t resolution, uint32_t count) {
+    VkFramebufferCreateInfo fb{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
+    fb.renderPass = renderPass;
+    fb.attachmentCount = 1;
+    fb.pAttachments = &view;
+    fb.width = fb.height = resolution;
+    fb.layers = 6 * count;
+    VkFramebuffer framebuffer;
+    IRAD_VK_TRY(vkCreateFramebuffer(ctx.device(), &fb, nullptr, &framebuffer));
+    return OwnedFramebuffer(ctx.device(), framebuffer);
+}
+
+}  // namespace
+
 Result<std::unique_ptr<ShadowPass>> ShadowPass::create(const VulkanContext& ctx, uint32_t resolution, uint32_t slots,
-                                                       VkBuffer vpls, VkDeviceSize passBytes) {
+                                                       uint32_t slotsPerRenderPass, VkBuffer vpls,
+                                                       VkDeviceSize passBytes) {
     std::unique_ptr<ShadowPass> pass(new ShadowPass());
     pass->resolution_ = resolution;
+    pass->slotsPerRenderPass_ = std::clamp<uint32_t>(slotsPerRenderPass, 1, slots);
     ImageDesc desc;
     desc.format = VK_FORMAT_D32_SFLOAT;
     desc.width = desc.height = resolution;
@@ -32,16 +66,15 @@ Result<std::unique_ptr<ShadowPass>> ShadowPass::create(const VulkanContext& ctx,
                                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     if (!rp) return rp.status();
     pass->renderPass_ = std::move(*rp);
-    VkImageView attachment = pass->depth_.view();
-    VkFramebufferCreateInfo fb{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
-    fb.renderPass = pass->renderPass_.get();
-    fb.attachmentCount = 1;
-    fb.pAttachments = &attachment;
-    fb.width = fb.height = resolution;
-    fb.layers = desc.layers;
-    VkFramebuffer framebuffer;
-    IRAD_VK_TRY(vkCreateFramebuffer(ctx.device(), &fb, nullptr, &framebuffer));
-    pass->framebuffer_ = OwnedFramebuffer(ctx.device(), framebuffer);
+    for (uint32_t first = 0; first < slots; first += pass->slotsPerRenderPass_) {
+        uint32_t count = std::min(pass->slotsPerRenderPass_, slots - first);
+        auto view = slotsView(ctx, pass->depth_.handle(), first, count);
+        if (!view) return view.status();
+        auto fb = slotsFramebuffer(ctx, pass->renderPass_.get(), view->get(), resolution, count);
+        if (!fb) return fb.status();
+        pass->views_.push_back(std::move(*view));
+        pass->framebuffers_.push_back(std::move(*fb));
+    }
 
     auto setLayout = createSetLayout(
         ctx, {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC, VK_SHADER_STAGE_VERTEX_BIT}});
@@ -72,33 +105,44 @@ Result<std::unique_ptr<ShadowPass>> ShadowPass::create(const VulkanContext& ctx,
     return pass;
 }
 
+void ShadowPass::recordInitialLayout(VkCommandBuffer cmd) const {
+    transitionImage(cmd, depth_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                    VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, 0, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT,
+                    VK_ACCESS_SHADER_READ_BIT);
+}
+
 void ShadowPass::record(VkCommandBuffer cmd, const GpuScene& scene, uint32_t vplOffset, uint32_t vplCount,
                         const ShadowFrame& frame) const {
     VkClearValue clear{};
     clear.depthStencil.depth = 0.0f;  // nothing drawn: infinitely far
     VkRenderPassBeginInfo begin{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
     begin.renderPass = renderPass_.get();
-    begin.framebuffer = framebuffer_.get();
     begin.renderArea = {{0, 0}, {resolution_, resolution_}};
     begin.clearValueCount = 1;
     begin.pClearValues = &clear;
-    vkCmdBeginRenderPass(cmd, &begin, VK_SUBPASS_CONTENTS_INLINE);
     VkViewport viewport{0, 0, float(resolution_), float(resolution_), 0, 1};
     VkRect2D scissor{{0, 0}, {resolution_, resolution_}};
+    // Bound state outlasts render passes within a command buffer: bound once for all slots.
     vkCmdSetViewport(cmd, 0, 1, &viewport);
     vkCmdSetScissor(cmd, 0, 1, &scissor);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_.get());
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &set_.set, 1, &vplOffset);
-    for (const Draw& d : scene.draws()) {
-        if (vplCount == 0) break;  // an emission-only pass still clears the maps it samples
-        ShadowPush push{d.model, frame.nearPlane, frame.invFar, frame.sceneRadius, 0.0f, glm::vec4(frame.sceneCenter, 0)};
-        vkCmdPushConstants(cmd, layout_.get(), VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(push), &push);
-        VkDeviceSize offset = 0;
-        vkCmdBindVertexBuffers(cmd, 0, 1, &d.vertices, &offset);
-        vkCmdBindIndexBuffer(cmd, d.indices, 0, VK_INDEX_TYPE_UINT32);
-        vkCmdDrawIndexed(cmd, d.indexCount, 6 * vplCount, 0, 0, 0);
+    for (uint32_t first = 0, group = 0; first < vplCount; first += slotsPerRenderPass_, ++group) {
+        const uint32_t count = std::min(slotsPerRenderPass_, vplCount - first);
+        begin.framebuffer = framebuffers_[group].get();
+        vkCmdBeginRenderPass(cmd, &begin, VK_SUBPASS_CONTENTS_INLINE);
+        for (const Draw& d : scene.draws()) {
+            ShadowPush push{d.model, frame.nearPlane, frame.invFar, frame.sceneRadius, first,
+                            glm::vec4(frame.sceneCenter, 0)};
+            vkCmdPushConstants(cmd, layout_.get(), VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(push), &push);
+            VkDeviceSize offset = 0;
+            vkCmdBindVertexBuffers(cmd, 0, 1, &d.vertices, &offset);
+            vkCmdBindIndexBuffer(cmd, d.indices, 0, VK_INDEX_TYPE_UINT32);
+            // Instance 6 slot + face, for the slots first .. first + count - 1.
+            vkCmdDrawIndexed(cmd, d.indexCount, 6 * count, 0, 0, 6 * first);
+        }
+        vkCmdEndRenderPass(cmd);
     }
-    vkCmdEndRenderPass(cmd);
 }
 
 }  // namespace irad

@@ -1,7 +1,9 @@
 // Cube shadow maps for one batch of VPLs: a D32 cube-map array with a slot (6 layers) per
-// VPL, filled in one layered render pass whose draws are instanced once per (VPL, face); the
-// vertex shader derives each face's projection from the VPL record and culls unneeded faces.
-// Owns its image, render pass, framebuffer and pipeline.
+// VPL, filled by layered render passes of a few slots each, whose draws are instanced once per
+// (VPL, face); the vertex shader derives each face's projection from the VPL record and culls
+// unneeded faces. Several small render passes, rather than one for the batch, let lavapipe
+// rasterise one while it sets up the next (measured 1.5x on the maps, samples/bench).
+// Owns its image, render pass, framebuffers and pipeline.
 #pragma once
 
 #include "lights/shadow_frame.h"
@@ -12,12 +14,17 @@ namespace irad {
 class ShadowPass {
 public:
     // vpls: the per-pass VPL records, bound `passBytes` at a time with a dynamic offset.
+    // slotsPerRenderPass: the slots each render pass fills (shadowSlotsPerRenderPass).
     static Result<std::unique_ptr<ShadowPass>> create(const VulkanContext& ctx, uint32_t resolution, uint32_t slots,
-                                                      VkBuffer vpls, VkDeviceSize passBytes);
+                                                      uint32_t slotsPerRenderPass, VkBuffer vpls,
+                                                      VkDeviceSize passBytes);
     ShadowPass(const ShadowPass&) = delete;
     ShadowPass& operator=(const ShadowPass&) = delete;
 
-    // Clears every slot and renders the maps of the `vplCount` VPLs at byte `vplOffset`.
+    // Puts every slot in the layout the shading reads, once before the first record(): a pass
+    // with fewer VPLs than slots leaves the others as they were.
+    void recordInitialLayout(VkCommandBuffer cmd) const;
+    // Renders the maps of the `vplCount` VPLs at byte `vplOffset` into slots 0 .. vplCount - 1.
     void record(VkCommandBuffer cmd, const GpuScene& scene, uint32_t vplOffset, uint32_t vplCount,
                 const ShadowFrame& frame) const;
 
@@ -31,12 +38,20 @@ private:
     GpuImage depth_;
     VkImageView cubeView_ = VK_NULL_HANDLE;  // owned by depth_
     OwnedRenderPass renderPass_;
-    OwnedFramebuffer framebuffer_;
+    uint32_t slotsPerRenderPass_ = 1;
+    std::vector<OwnedImageView> views_;  // the layers of each render pass's slots
+    std::vector<OwnedFramebuffer> framebuffers_;
     OwnedSetLayout setLayout_;
     OwnedPipelineLayout layout_;
     OwnedPipeline pipeline_;
     OwnedDescriptorSet set_;
 };
+
+// Slots a render pass fills: one VPL each while the scene has few draws; scenes of many draws
+// share a render pass among more VPLs, since every render pass repeats every draw (~20 us each
+// on lavapipe). Measured on lavapipe, shadow-map time of a whole render: Cornell box (1 draw),
+// 1 slot 0.36 s, 2: 0.38 s, 32: 0.62 s; 66 draws, 1 slot 0.77 s, 4: 0.68 s, 32: 0.72 s.
+inline uint32_t shadowSlotsPerRenderPass(size_t drawCount) { return uint32_t((drawCount + 15) / 16); }
 
 // Bytes one slot takes, to size batches against memory.
 inline uint64_t shadowSlotBytes(uint32_t resolution) { return 6ull * resolution * resolution * 4; }
