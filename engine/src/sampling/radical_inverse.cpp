@@ -3,6 +3,8 @@
 #include <array>
 #include <cassert>
 #include <limits>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "sampling/point_set.h"
@@ -42,24 +44,17 @@ double radicalInverseBase2(uint64_t a) {
     return std::min(double(reverseBits(a)) * 0x1p-64, kOneMinusEpsilon);
 }
 
-}  // namespace
-
-uint32_t Prime(uint32_t i) {
-    static const std::array<uint32_t, kPrimeTableSize> primes = sievePrimes();
-    assert(i < kPrimeTableSize);
-    return primes[i];
-}
-
-double RadicalInverse(uint32_t baseIndex, uint64_t a) {
-    if (baseIndex == 0) return radicalInverseBase2(a);
-    const uint64_t base = Prime(baseIndex);
+// Phi_b(a). The reversed digits are accumulated exactly as an integer and scaled by 1/b^k once
+// at the end (pbrt-v4). The next step computes reversed * b + digit <= reversed * b + b - 1,
+// which fits in 64 bits while reversed < limit = (2^64 - 1) / b - b; past that the accumulator
+// would overflow, so the loop stops. It stops only once reversed >= limit with reversed < b^k,
+// so the digits it leaves out weigh less than b^-k < 1 / limit ~ b / 2^64: about 2^-62 in base
+// 3, 2^-51 in the largest base (8161), at the level of double rounding.
+// Base is uint64_t or a std::integral_constant: with the base known at compile time the
+// divisions become multiplications (2.7x faster a call, samples/bench), same digits, same result.
+template <class Base>
+double reversedDigits(uint64_t a, Base base) {
     const double invBase = 1.0 / double(base);
-    // The reversed digits are accumulated exactly as an integer and scaled by 1/b^k once at
-    // the end (pbrt-v4). The next step computes reversed * b + digit <= reversed * b + b - 1,
-    // which fits in 64 bits while reversed < limit = (2^64 - 1) / b - b; past that the
-    // accumulator would overflow, so the loop stops. It stops only once reversed >= limit with
-    // reversed < b^k, so the digits it leaves out weigh less than b^-k < 1 / limit ~ b / 2^64:
-    // about 2^-62 in base 3, 2^-51 in the largest base (8161), at the level of double rounding.
     const uint64_t limit = std::numeric_limits<uint64_t>::max() / base - base;
     uint64_t reversed = 0;
     double invBaseK = 1.0;
@@ -73,6 +68,46 @@ double RadicalInverse(uint32_t baseIndex, uint64_t a) {
     // invBaseK is a product of k rounded factors, so the result is within about k/2 ulps.
     // reversed < b^k, but rounding the product can still give exactly 1.
     return std::min(double(reversed) * invBaseK, kOneMinusEpsilon);
+}
+
+// The first kFixedBases primes at compile time (trial division), for dimensions 0..63: a walk's
+// first 31 bounces, which are nearly all of its samples.
+constexpr uint32_t kFixedBases = 64;
+constexpr std::array<uint64_t, kFixedBases> firstPrimes() {
+    std::array<uint64_t, kFixedBases> p{};
+    uint32_t found = 0;
+    for (uint64_t n = 2; found < kFixedBases; ++n) {
+        bool prime = true;
+        for (uint32_t k = 0; k < found && p[k] * p[k] <= n; ++k) prime = prime && n % p[k] != 0;
+        if (prime) p[found++] = n;
+    }
+    return p;
+}
+constexpr std::array<uint64_t, kFixedBases> kFirstPrimes = firstPrimes();
+
+template <uint64_t Base>
+double radicalInverseFixed(uint64_t a) {
+    return reversedDigits(a, std::integral_constant<uint64_t, Base>{});
+}
+
+template <size_t... I>
+constexpr std::array<double (*)(uint64_t), kFixedBases> fixedBaseInverses(std::index_sequence<I...>) {
+    return {&radicalInverseFixed<kFirstPrimes[I]>...};
+}
+constexpr auto kFixedBaseInverses = fixedBaseInverses(std::make_index_sequence<kFixedBases>{});
+
+}  // namespace
+
+uint32_t Prime(uint32_t i) {
+    static const std::array<uint32_t, kPrimeTableSize> primes = sievePrimes();
+    assert(i < kPrimeTableSize);
+    return primes[i];
+}
+
+double RadicalInverse(uint32_t baseIndex, uint64_t a) {
+    if (baseIndex == 0) return radicalInverseBase2(a);
+    if (baseIndex < kFixedBases) return kFixedBaseInverses[baseIndex](a);
+    return reversedDigits(a, uint64_t(Prime(baseIndex)));
 }
 
 }  // namespace irad
