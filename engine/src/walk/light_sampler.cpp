@@ -42,6 +42,17 @@ glm::vec3 uniformTriangle(const EmissiveTriangle& e, double u0, double u1, doubl
     return float(b0) * e.p0 + float(b1) * e.p1 + float(1.0 - b0 - b1) * e.p2;
 }
 
+// Le at a point of a textured emitter, at its texture coordinate: barycentrics recovered from
+// the position.
+glm::vec3 texturedEmission(const SceneGeometry& geometry, const EmissiveTriangle& e, glm::vec3 position) {
+    glm::vec3 d = position - e.p0, e1 = e.p1 - e.p0, e2 = e.p2 - e.p0;
+    float d11 = glm::dot(e1, e1), d12 = glm::dot(e1, e2), d22 = glm::dot(e2, e2);
+    float dd1 = glm::dot(d, e1), dd2 = glm::dot(d, e2), den = d11 * d22 - d12 * d12;
+    float bu = den != 0 ? (d22 * dd1 - d12 * dd2) / den : 0, bv = den != 0 ? (d11 * dd2 - d12 * dd1) / den : 0;
+    SurfacePoint sp = geometry.surfacePoint(e.instance, e.primitive, e.triangle, bu, bv);
+    return geometry.emission(e.material, sp.uv);
+}
+
 // Flux leaving a spot light: I times the solid-angle integral of the falloff, which is
 // 2 pi (1 - cosOuter) for a hard cone and less with the smooth edge; integrated numerically.
 double spotSolidAngle(float cosInner, float cosOuter) {
@@ -107,7 +118,10 @@ LightSampler::LightSampler(const SceneGeometry& geometry) : geometry_(&geometry)
         const EmissiveTriangle& e = emitters[i];
         double sides = e.doubleSided ? 2.0 : 1.0;
         double power = sides * kPi * e.area * channelMean(e.meanRadiance);
-        if (power > 0) entries_.push_back({EmitterEntry::Kind::Triangle, int(i), power});
+        if (power > 0)
+            entries_.push_back({EmitterEntry::Kind::Triangle, int(i), power,
+                                edgeMargin(e.p0, e.p1, e.p2, geometry.radius()),
+                                geometry.materials()[e.material].emissiveTexture.present()});
     }
     triangleLights_ = entries_.size();
     const auto& lights = geometry.scene().lights;
@@ -152,16 +166,11 @@ LightPositionSample LightSampler::sampleTriangle(const EmitterEntry& entry, doub
     s.onArea = true;
     s.vpl.kind = VplKind::Surface;
     s.vpl.level = 0;
-    s.vpl.position = uniformTriangle(e, u0, u1, edgeMargin(e.p0, e.p1, e.p2, geometry_->radius()));
+    s.vpl.position = uniformTriangle(e, u0, u1, entry.edgeMargin);
     s.vpl.normal = e.frontNormal;
     s.vpl.doubleSided = e.doubleSided;
-    // Le(y0) at the sample's texture coordinate: barycentrics recovered from the position.
-    glm::vec3 d = s.vpl.position - e.p0, e1 = e.p1 - e.p0, e2 = e.p2 - e.p0;
-    float d11 = glm::dot(e1, e1), d12 = glm::dot(e1, e2), d22 = glm::dot(e2, e2);
-    float dd1 = glm::dot(d, e1), dd2 = glm::dot(d, e2), den = d11 * d22 - d12 * d12;
-    float bu = den != 0 ? (d22 * dd1 - d12 * dd2) / den : 0, bv = den != 0 ? (d11 * dd2 - d12 * dd1) / den : 0;
-    SurfacePoint sp = geometry_->surfacePoint(e.instance, e.primitive, e.triangle, bu, bv);
-    glm::vec3 le = geometry_->emission(e.material, sp.uv);
+    glm::vec3 le = entry.texturedEmission ? texturedEmission(*geometry_, e, s.vpl.position)
+                                          : geometry_->emission(e.material, glm::vec2(0));
     // P = Le / p(y0), p(y0) = pL / A.
     s.vpl.power = le * float(e.area / pL);
     return s;

@@ -29,6 +29,8 @@ struct EmitterEntry {
     enum class Kind { Triangle, Punctual } kind = Kind::Triangle;
     int index = 0;  // into SceneGeometry::emitters() or Scene::lights
     double power = 0;
+    double edgeMargin = 0;  // triangles: edgeMargin(), computed once rather than per sample
+    bool texturedEmission = false;  // triangles: Le varies over it (its uv is needed)
 };
 
 class LightSampler {
