@@ -29,7 +29,7 @@ endforeach()
 
 find_package(embree 3.13 CONFIG REQUIRED)
 find_package(glm CONFIG REQUIRED)
-add_executable(irad_bench_floor main.cpp gpu_floor.cpp embree_floor.cpp bench_scenes.cpp walk_probes.cpp ${_bench_shader_headers})
+add_executable(irad_bench_floor main.cpp gpu_floor.cpp embree_floor.cpp bench_scenes.cpp ${_bench_shader_headers})
 # Private engine headers (VulkanContext, SceneGeometry, RayScene, the walk): the bench times the
 # engine's own pieces next to the floor.
 target_include_directories(irad_bench_floor PRIVATE ${PROJECT_SOURCE_DIR}/engine/src ${CMAKE_CURRENT_BINARY_DIR}/include)

@@ -37,7 +37,6 @@
 #include "render/camera_setup.h"
 #include "render/vk_context.h"
 #include "sampling/point_set.h"
-#include "walk_probes.h"
 #include "walk/light_sampler.h"
 #include "walk/quasi_random_walk.h"
 #include "walk/ray_scene.h"
@@ -289,30 +288,6 @@ void iradWalk(benchmark::State& st, uint64_t tris, unsigned threads, uint64_t pa
     st.counters["vpls"] = double(vpls);
 }
 
-// A piece of the walk: the radical inverse (~11 % of the walk's time in a perf profile), irad's
-// against one with compile-time bases. Dims 0..11 cover a walk of 4 bounces.
-void probeRadicalInverse(benchmark::State& st, bool constBase) {
-    const uint32_t dims = 12;
-    const uint64_t n = 1u << 16;
-    uint64_t mismatches = 0;
-    for (uint32_t d = 0; d < 64; ++d)
-        for (uint64_t i = 0; i < n; i += 7) mismatches += RadicalInverse(d, i) != radicalInverseConstBase(d, i);
-    Tally t;
-    double sink = 0;
-    for (auto _ : st) {
-        auto t0 = Clock::now();
-        double c0 = processCpuSeconds();
-        for (uint32_t d = 0; d < dims; ++d)
-            for (uint64_t i = 0; i < n; ++i) sink += constBase ? radicalInverseConstBase(d, i) : RadicalInverse(d, i);
-        double c = processCpuSeconds() - c0, w = since(t0);
-        st.SetIterationTime(w);
-        t.add({{"ns/call", 1e9 * w / double(dims * n)}, {"cpu_ns/call", 1e9 * c / double(dims * n)}});
-    }
-    benchmark::DoNotOptimize(sink);
-    t.publish(st);
-    st.counters["mismatches"] = double(mismatches);
-}
-
 // irad's own cost: a RenderSession (walk done once), restarted and rendered each iteration.
 // passes = 0: all of them; else the first `passes` (the VPLs in them counted exactly).
 
@@ -440,10 +415,6 @@ void registerAll() {
                               [threads](benchmark::State& st) { iradWalk(st, 0, threads, 1u << 17); }),
             3);
     }
-    gpu(RegisterBenchmark("probe/walk/radical_inverse/irad", [](benchmark::State& st) { probeRadicalInverse(st, false); }), 3);
-    gpu(RegisterBenchmark("probe/walk/radical_inverse/constbase",
-                          [](benchmark::State& st) { probeRadicalInverse(st, true); }),
-        3);
     // irad's per-VPL cost against the VPL count.
     // (3 repetitions whatever --benchmark_repetitions says: a session of 1024 paths takes seconds.)
     for (uint32_t paths : kPathSweep)
@@ -546,7 +517,8 @@ void printSummary(const std::string& loadStart, const std::string& device) {
          "ts = GPU timestamps as RenderStats records them\n";
 
     const std::string session = "irad/session/cornell/512/paths:" + std::to_string(kPathSweep[2]);
-    const std::string fs = "floor/shadow/cornell/layered/faces:5", fl = "floor/light/cornell/512/lights:32",
+    // The floor's cheapest maps: 5 faces, a render pass per cube (irad's way since issue 8).
+    const std::string fs = "floor/shadow/cornell/percube/faces:5", fl = "floor/light/cornell/512/lights:32",
                       fg = "floor/gbuffer/cornell/512";
     auto floorShadow = [&](const char* m) { return get(fs, std::string(m) + "/cube"); };
     auto floorShade = [&](const char* m) {
@@ -554,8 +526,8 @@ void printSummary(const std::string& loadStart, const std::string& device) {
     };
     const double iShadow = get(session, "shadow_ts_us/vpl"), iShade = get(session, "shading_ts_us/vpl");
 
-    o << "\nPer VPL (" << session << ": " << fmt(get(session, "vpls"), 5) << " VPLs; floor shadow: 5 faces in one "
-      << "layered pass; floor shading: 32-light pass + G-buffer / 32)\n";
+    o << "\nPer VPL (" << session << ": " << fmt(get(session, "vpls"), 5) << " VPLs; floor shadow: 5 faces, a render pass "
+      << "per cube; floor shading: 32-light pass + G-buffer / 32)\n";
     o << "| us per VPL | floor ts | irad ts | irad / floor (ts) | floor cpu | irad cpu | irad / floor (cpu) | floor wall | "
          "irad wall | irad / floor (wall) |\n";
     o << "|---|---|---|---|---|---|---|---|---|---|\n";
@@ -585,15 +557,7 @@ void printSummary(const std::string& loadStart, const std::string& device) {
           << ratio(get(w, "Mrays/cpu_s"), get(e, "Mrays/cpu_s")) << " |\n";
     }
 
-    {
-        double a = get("probe/walk/radical_inverse/irad", "cpu_ns/call"),
-               b = get("probe/walk/radical_inverse/constbase", "cpu_ns/call");
-        o << "RadicalInverse (dims 0-11, i < 2^16), cpu ns/call: irad " << fmt(a) << ", compile-time bases " << fmt(b)
-          << " (" << ratio(a, b) << " faster; " << fmt(get("probe/walk/radical_inverse/constbase", "mismatches"))
-          << " results differ)\n";
-    }
-
-    o << "\nShadow variants (Cornell, 32 cubes a pass, us per cube; the ratio is cpu against the 5-face layered floor)\n";
+    o << "\nShadow variants (Cornell, 32 cubes a pass, us per cube; the ratio is cpu against the 5-face per-cube floor)\n";
     o << "| variant | cpu | wall | ts | / floor (cpu) |\n|---|---|---|---|---|\n";
     for (const char* v : {"floor/shadow/cornell/layered/faces:6", "floor/shadow/cornell/layered/faces:5",
                           "floor/shadow/cornell/percube/faces:6", "floor/shadow/cornell/percube/faces:5",
