@@ -44,6 +44,7 @@ using OwnedSetLayout = VkOwned<VkDescriptorSetLayout, &vkDestroyDescriptorSetLay
 using OwnedDescriptorPool = VkOwned<VkDescriptorPool, &vkDestroyDescriptorPool>;
 using OwnedRenderPass = VkOwned<VkRenderPass, &vkDestroyRenderPass>;
 using OwnedFramebuffer = VkOwned<VkFramebuffer, &vkDestroyFramebuffer>;
+using OwnedImageView = VkOwned<VkImageView, &vkDestroyImageView>;
 using OwnedSampler = VkOwned<VkSampler, &vkDestroySampler>;
 
 Result<OwnedShader> createShader(const VulkanContext& ctx, const uint32_t* code, size_t bytes);
@@ -79,7 +80,7 @@ struct VertexInput {
 };
 
 struct GraphicsPipelineDesc {
-    VkShaderModule vertex = VK_NULL_HANDLE, fragment = VK_NULL_HANDLE;
+    VkShaderModule vertex = VK_NULL_HANDLE, fragment = VK_NULL_HANDLE;  // fragment null: depth only
     const VkSpecializationInfo* fragmentSpecialization = nullptr;
     VertexInput vertexInput;
     VkPipelineLayout layout = VK_NULL_HANDLE;
