@@ -56,6 +56,14 @@ TEST(CliOptions, BadChoicesAreUsageErrorsNamingTheValue) {
     }
     CommandResult r = irad("reference --brdf shiny -o " + outputPath("cli_options_bad.exr"));
     EXPECT_EQ(r.exitCode, 2) << r.output;
+    // The bench rows --target-error chooses from were measured with the defaults of these.
+    for (const char* option : {"--clamp-kind distance", "--brdf gltf", "--vpl-placement view", "--compensate 4"}) {
+        CommandResult t = irad(std::string("render --target-error 0.1 ") + option + " -o " +
+                               outputPath("cli_options_bad.exr"));
+        EXPECT_EQ(t.exitCode, 2) << option << "\n" << t.output;
+        std::string name = std::string(option).substr(0, std::string(option).find(' '));
+        EXPECT_TRUE(contains(t.output, "measured with the default " + name)) << t.output;
+    }
 }
 
 // light placement is the plain walk: bit for bit the default render. view and auto say in the

@@ -43,7 +43,8 @@ const char* kRenderUsage =
     "                      auto (a pre-pass picks light or view; the log says why)\n"
     "  --shadow-res R      cube shadow-map face size (default 256)\n"
     "  --camera K          which glTF camera (default 0)\n"
-    "  --batch K           VPLs shaded per pass (default 32)\n"
+    "  --batch K           VPLs shaded per pass (default 32; raised when it would take more than\n"
+    "                      4096 passes, which float32 accumulation could not sum to 1e-4)\n"
     "  --target-error E    use the cheapest measured setting with relRMSE_lit <= E from a bench CSV:\n"
     "                      it sets --paths, --sampler, --shadow-res and --clamp (do not give them);\n"
     "                      rows at this image size are used, else those of the CSV's largest size\n"
@@ -105,10 +106,18 @@ const char* kBenchUsage =
 std::string parseRender(const std::vector<std::string>& args, RenderOptions& out, bool& help) {
     RenderSettings& s = out.settings;
     bool outputGiven = false;
-    std::vector<std::string> chosenByTarget;
+    // Options --target-error sets itself, and options its bench rows were all measured without
+    // (the defaults), so that a measured relRMSE_lit would not describe the render.
+    std::vector<std::string> chosenByTarget, notMeasured;
     auto chosen = [&](const char* name, Handler h) {
         return Handler([&chosenByTarget, name, h](const std::string& v) {
             chosenByTarget.push_back(name);
+            return h(v);
+        });
+    };
+    auto unmeasured = [&](const char* name, Handler h) {
+        return Handler([&notMeasured, name, h](const std::string& v) {
+            notMeasured.push_back(name);
             return h(v);
         });
     };
@@ -133,10 +142,10 @@ std::string parseRender(const std::vector<std::string>& args, RenderOptions& out
              return std::string();
          })},
         {"--sampler", chosen("--sampler", choiceOption(parseSampler, s.sampler))},
-        {"--clamp-kind", choiceOption(parseClampKind, s.clampKind)},
-        {"--brdf", choiceOption(parseBrdfModel, s.brdf)},
-        {"--vpl-placement", choiceOption(parsePlacement, s.placement)},
-        {"--compensate", [&](const std::string& v) { return integerOption("--compensate", 0, 1 << 20, [&](long long x) { out.compensateSpp = uint32_t(x); }, v); }},
+        {"--clamp-kind", unmeasured("--clamp-kind", choiceOption(parseClampKind, s.clampKind))},
+        {"--brdf", unmeasured("--brdf", choiceOption(parseBrdfModel, s.brdf))},
+        {"--vpl-placement", unmeasured("--vpl-placement", choiceOption(parsePlacement, s.placement))},
+        {"--compensate", unmeasured("--compensate", [&](const std::string& v) { return integerOption("--compensate", 0, 1 << 20, [&](long long x) { out.compensateSpp = uint32_t(x); }, v); })},
         {"--target-error", [&](const std::string& v) {
              float e;
              if (!parseFloat(v, e) || e <= 0) return "--target-error expects a number > 0, got '" + v + "'";
@@ -153,6 +162,9 @@ std::string parseRender(const std::vector<std::string>& args, RenderOptions& out
     if (args.empty()) out.png = "cornell.png";
     if (out.targetError && !chosenByTarget.empty())
         return "--target-error chooses " + chosenByTarget.front() + " itself; give one or the other";
+    if (out.targetError && !notMeasured.empty())
+        return "--target-error uses settings 'irad bench' measured with the default " + notMeasured.front() +
+               "; give one or the other";
     if (!out.benchCsv.empty() && !out.targetError) return "--bench-csv needs --target-error";
     if (!outputGiven && !out.scene.empty() && out.scene.rfind("builtin:", 0) != 0)
         return "render needs -o OUT.exr when a scene file is given";
@@ -174,7 +186,7 @@ std::string parseReference(const std::vector<std::string>& args, ReferenceOption
         {"--brdf", choiceOption(parseBrdfModel, s.brdf)},
         {"--time", [&](const std::string& v) {
              float t;
-             if (!parseFloat(v, t)) return "--time expects a number of seconds, got '" + v + "'";
+             if (!parseFloat(v, t) || t < 0) return "--time expects a number of seconds >= 0, got '" + v + "'";
              out.time = t;
              return std::string();
          }},

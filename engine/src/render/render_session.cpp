@@ -77,7 +77,9 @@ constexpr uint64_t kMaxPassesForAccuracy = 4096;
 // there are few VPLs, so that there are at least kMinPasses passes.
 uint32_t batchSizeFor(const RenderSettings& s, const VulkanContext& ctx, size_t vplCount) {
     uint64_t byMemory = std::max<uint64_t>(1, (512ull << 20) / shadowSlotBytes(s.shadowResolution));
-    uint64_t byLayers = std::max<uint32_t>(1, ctx.properties().limits.maxImageArrayLayers / 6);
+    // A batch's cube array, and a framebuffer over as many of its cubes as one render pass holds.
+    const VkPhysicalDeviceLimits& limits = ctx.properties().limits;
+    uint64_t byLayers = std::max<uint32_t>(1, std::min(limits.maxImageArrayLayers, limits.maxFramebufferLayers) / 6);
     uint64_t byPasses = std::max<uint64_t>(1, (vplCount + kMinPasses - 1) / kMinPasses);
     uint64_t byAccuracy = (vplCount + kMaxPassesForAccuracy - 1) / kMaxPassesForAccuracy;
     uint64_t wanted = std::max<uint64_t>(s.vplsPerBatch, byAccuracy);
@@ -290,15 +292,15 @@ Status RenderSession::Impl::createPasses(const std::vector<Vpl>& vpls) {
         (geometryClamp   ? "G <= 1/(" + format(settings.clamp) + " R)^2"
          : distanceClamp ? "G = cos cos / max(d, " + format(settings.clamp) + " R)^2"
                          : std::string("off")));
-    if (batch > settings.vplsPerBatch)
+    if (passes > kMaxPassesForAccuracy)
+        stats.log.lines.push_back("warning: " + std::to_string(passes) + " passes sum into the float32 " +
+                                  "accumulation (shadow-map memory or the device's layer limit keeps the batch at " +
+                                  std::to_string(batch) + "): expect a relative rounding error of about " +
+                                  format(double(passes) * 6e-9, 2) + "; a lower --shadow-res allows larger batches");
+    else if (batch > settings.vplsPerBatch)
         stats.log.lines.push_back("derived: " + std::to_string(batch) + " VPLs a pass instead of --batch " +
                                   std::to_string(settings.vplsPerBatch) + ", so that the float32 accumulation " +
                                   "sums at most " + std::to_string(kMaxPassesForAccuracy) + " passes");
-    else if (passes > kMaxPassesForAccuracy)
-        stats.log.lines.push_back("warning: " + std::to_string(passes) + " passes sum into the float32 " +
-                                  "accumulation (shadow-map memory limits the batch to " + std::to_string(batch) +
-                                  "): expect a relative rounding error of about " +
-                                  format(double(passes) * 6e-9, 2) + "; a lower --shadow-res allows larger batches");
     stats.log.lines.push_back(
         std::string("built: ") + std::to_string(passes) + " passes of up to " + std::to_string(batch) + " VPLs, " +
         std::to_string(faces) + " shadow faces; shading for" + (kinds.surface ? " surface VPLs (5-face cubes)" : "") +
