@@ -31,9 +31,21 @@ layout(push_constant) uniform Push {
     float minDistance2;    // the distance clamp: d^2 >= this in G; 0: off
     vec4 sceneCenter;
     float nearPlane;       // the cube maps' near plane
+    uint interleave;       // T: interleaved sampling over T x T pixel tiles; 1: off
+    uint classOffset;      // rotates which pixels shade which of the pass's VPLs, pass by pass
 } pc;
 
 layout(location = 0) out vec4 outColor;
+// With interleaved sampling the directly seen emission and the coverage go to their own
+// accumulation, which the resolve's filter leaves alone; otherwise into outColor with the rest.
+layout(location = 1) out vec4 outEmission;
+
+void writeOutputs(vec3 vplLight, vec3 le) {
+    vec4 emission = vec4(pc.emissionWeight * le, pc.emissionWeight);
+    bool separate = pc.interleave > 1u;
+    outColor = vec4(vplLight, 0.0) + (separate ? vec4(0.0) : emission);
+    outEmission = separate ? emission : vec4(0.0);
+}
 
 // Shadow test against the VPL's cube map, in the map's own frame. The receiver is pushed off
 // its surface by 1.5 texel footprints at that distance (normal offset), and the comparison
@@ -133,11 +145,24 @@ vec3 gltfBrdf(vec3 cdiff, vec3 f0, float alpha, vec3 n, vec3 v, vec3 l) {
     return f;
 }
 
+// Interleaved sampling (Keller & Heidrich 2001): the pixels of class c = (x mod T) + T (y mod T)
+// shade only the pass's VPLs k with (k + classOffset) mod T^2 = c, weighted T^2, so each VPL
+// reaches 1/T^2 of the pixels with T^2 its weight and every image region keeps its mean; the
+// resolve's filter (resolve.comp) gives each pixel the other classes back from its neighbours.
+// T = 1: every pixel, every VPL, weight 1.
+uint firstVplOfPixel(ivec2 pixel, uint classes) {
+    uint c = uint(pixel.x) % pc.interleave + pc.interleave * (uint(pixel.y) % pc.interleave);
+    return (c + classes - pc.classOffset % classes) % classes;
+}
+
 void main() {
     ivec2 pixel = ivec2(gl_FragCoord.xy);
+    const uint classes = pc.interleave * pc.interleave;
+    const uint first = firstVplOfPixel(pixel, classes);
+    const float weight = float(classes);
     vec4 position = texelFetch(gPosition, pixel, 0);
     if (position.w == 0.0) {
-        outColor = vec4(0.0);
+        outColor = outEmission = vec4(0.0);
         return;
     }
     vec3 x = position.xyz;
@@ -149,15 +174,15 @@ void main() {
         vec4 specular = texelFetch(gSpecular, pixel, 0);
         vec3 ns = normalize(n);
         vec3 v = normalize(cameras[0].position.xyz - x);
-        for (uint k = 0u; k < pc.vplCount; ++k) {
+        for (uint k = first; k < pc.vplCount; k += classes) {
             vec3 l;
             vec3 e = vplIrradiance(vpls[pc.vplBase + k], x, n, l);
             sum += gltfBrdf(rho, specular.rgb, specular.a, ns, v, l) * e;
         }
-        outColor = vec4(sum + pc.emissionWeight * le, pc.emissionWeight);
+        writeOutputs(weight * sum, le);
         return;
     }
     vec3 l;
-    for (uint k = 0u; k < pc.vplCount; ++k) sum += vplIrradiance(vpls[pc.vplBase + k], x, n, l);
-    outColor = vec4(rho / kPi * sum + pc.emissionWeight * le, pc.emissionWeight);
+    for (uint k = first; k < pc.vplCount; k += classes) sum += vplIrradiance(vpls[pc.vplBase + k], x, n, l);
+    writeOutputs(weight * (rho / kPi * sum), le);
 }

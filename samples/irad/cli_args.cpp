@@ -43,6 +43,8 @@ const char* kRenderUsage =
     "                      auto (a pre-pass picks light or view; the log says why)\n"
     "  --shadow-res R      cube shadow-map face size (default 256)\n"
     "  --camera K          which glTF camera (default 0)\n"
+    "  --interleave T      interleaved sampling over T x T pixel tiles, 1..4: each pixel shades 1/T^2\n"
+    "                      of the VPLs, a geometry-aware filter restores the rest (default 1: off)\n"
     "  --batch K           VPLs shaded per pass (default 32; raised when it would take more than\n"
     "                      4096 passes, which float32 accumulation could not sum to 1e-4)\n"
     "  --target-error E    use the cheapest measured setting with relRMSE_lit <= E from a bench CSV:\n"
@@ -137,6 +139,7 @@ std::string parseRender(const std::vector<std::string>& args, RenderOptions& out
         {"--shadow-res", chosen("--shadow-res", [&](const std::string& v) { return integerOption("--shadow-res", 4, 16384, [&](long long x) { s.shadowResolution = uint32_t(x); }, v); })},
         {"--camera", [&](const std::string& v) { return integerOption("--camera", 0, 1000000, [&](long long x) { s.camera = int(x); }, v); }},
         {"--batch", [&](const std::string& v) { return integerOption("--batch", 1, 4096, [&](long long x) { s.vplsPerBatch = uint32_t(x); }, v); }},
+        {"--interleave", unmeasured("--interleave", [&](const std::string& v) { return integerOption("--interleave", 1, 4, [&](long long x) { s.interleave = uint32_t(x); }, v); })},
         {"--clamp", chosen("--clamp", [&](const std::string& v) {
              if (!parseFloat(v, s.clamp) || s.clamp < 0) return "--clamp expects a number >= 0, got '" + v + "'";
              return std::string();

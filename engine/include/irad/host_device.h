@@ -35,6 +35,9 @@ struct HostDevice {
 // passes / passes done (0 before any pass). The image belongs to the session and lives as long
 // as it; it is in `layout` whenever no irad work is pending, last written by the
 // colour-attachment-output stage, so a host reading it needs only a barrier from that stage.
+// With RenderSettings::interleave > 1 it holds only the VPLs' light, before the resolve's
+// filter (the tiles' classes show as a pattern) and without emission and coverage: hosts that
+// interleave read the filtered image through RenderSession::readback().
 struct GpuAccumulation {
     VkImage image = VK_NULL_HANDLE;
     VkImageView view = VK_NULL_HANDLE;

@@ -65,6 +65,11 @@ struct RenderSettings {
     uint32_t shadowResolution = 256;  // cube face texels per side
     int camera = 0;  // index into Scene::cameras
     uint32_t vplsPerBatch = 32;  // VPLs shaded per full-screen pass
+    // Interleaved sampling (Keller & Heidrich 2001), T = 1 .. 4: each pixel of a T x T tile shades
+    // a different 1/T^2 of every pass's VPLs (weighted T^2), and the resolve filters the tile's
+    // classes back together where neighbours show the same surface, so shading costs ~1/T^2 per
+    // VPL. 1: off (every pixel shades every VPL).
+    uint32_t interleave = 1;
     VplPlacement placement = VplPlacement::Light;  // --vpl-placement
     BrdfModel brdf = BrdfModel::Auto;  // the receivers' BRDF (see BrdfModel)
 };

@@ -52,6 +52,8 @@ Status checkSettings(const RenderSettings& s, const VulkanContext& ctx) {
                                std::to_string(maxCube));
     if (!(s.clamp >= 0) || !std::isfinite(s.clamp)) return Status::failure("--clamp must be a finite number >= 0");
     if (s.vplsPerBatch < 1) return Status::failure("VPLs per batch must be at least 1");
+    if (s.interleave < 1 || s.interleave > 4)
+        return Status::failure("--interleave " + std::to_string(s.interleave) + " is outside 1..4");
     return {};
 }
 
@@ -258,7 +260,7 @@ Status RenderSession::Impl::createPasses(const std::vector<Vpl>& vpls) {
                                   passBytes, kinds, cameraBuffer.handle(), cameraBuffer.size());
     if (!sh) return sh.status();
     shading = std::move(*sh);
-    auto rs = ResolvePass::create(*ctx, shading->accumulation());
+    auto rs = ResolvePass::create(*ctx, shading->accumulation(), shading->emission(), *gbuffer, settings.interleave);
     if (!rs) return rs.status();
     resolve = std::move(*rs);
 
@@ -282,6 +284,7 @@ Status RenderSession::Impl::createPasses(const std::vector<Vpl>& vpls) {
     push.minDistance2 = distanceClamp ? std::pow(settings.clamp * geometry->radius(), 2.0f) : 0.0f;
     push.mapRadius = geometry->radius();
     push.sceneCenter = glm::vec4(geometry->center(), 0);
+    push.interleave = settings.interleave;
 
     int faces = 0;
     for (const Vpl& v : vpls) faces += shadowFacesOf(v);
@@ -312,6 +315,14 @@ Status RenderSession::Impl::createPasses(const std::vector<Vpl>& vpls) {
         "; " +
         (gpuScene->textured() ? "texture path (" + std::to_string(scene.images.size()) + " images)"
                               : std::string("no texture path (the scene has no textures)")));
+    if (settings.interleave > 1) {
+        const uint32_t t = settings.interleave, window = t + 1 + t % 2;
+        stats.log.lines.push_back("built: interleaved sampling, " + std::to_string(t) + "x" + std::to_string(t) +
+                                  " tiles: each pixel shades 1/" + std::to_string(t * t) + " of a pass's VPLs (x" +
+                                  std::to_string(t * t) + "); the resolve filters the classes back over " +
+                                  std::to_string(window) + "x" + std::to_string(window) +
+                                  " windows, stopped at edges of geometry, albedo and emission");
+    }
     return {};
 }
 
@@ -354,6 +365,7 @@ void RenderSession::Impl::recordPassRange(VkCommandBuffer target, uint32_t first
         if (timestamps) vkCmdWriteTimestamp(target, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queryPool, 3 * b + 1);
         gbuffer->record(target, *gpuScene, step % kMaxJitters);
         push.vplCount = vpls;
+        push.classOffset = pass;
         shading->record(target, push, offset);
         if (timestamps) vkCmdWriteTimestamp(target, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queryPool, 3 * b + 2);
     }
@@ -409,7 +421,8 @@ Result<Image> RenderSession::Impl::readback() {
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     IRAD_VK_TRY(vkResetCommandBuffer(cmd, 0));
     IRAD_VK_TRY(vkBeginCommandBuffer(cmd, &begin));
-    resolve->record(cmd, float(passes) / float(done));
+    resolve->record(cmd, float(passes) / float(done), camera.position,
+                    2.0f * std::tan(0.5f * camera.yfov) / float(settings.height));
     IRAD_VK_TRY(vkEndCommandBuffer(cmd));
     if (Status s = ctx->submitAndWait(cmd); !s) return s;
     Image image = resolve->image();

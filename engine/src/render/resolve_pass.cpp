@@ -9,12 +9,24 @@ namespace irad {
 struct ResolvePush {
     uint32_t width, height;
     float scale;
+    uint32_t interleave;
+    glm::vec4 camera;  // xyz: position; w: a pixel's angular size
 };
 
-Result<std::unique_ptr<ResolvePass>> ResolvePass::create(const VulkanContext& ctx, const GpuImage& accumulation) {
+Result<std::unique_ptr<ResolvePass>> ResolvePass::create(const VulkanContext& ctx, const GpuImage& accumulation,
+                                                         const GpuImage& emission, const GBufferPass& gbuffer,
+                                                         uint32_t interleave) {
     std::unique_ptr<ResolvePass> pass(new ResolvePass());
     pass->width_ = accumulation.desc().width;
     pass->height_ = accumulation.desc().height;
+    pass->interleave_ = interleave;
+    VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    si.magFilter = si.minFilter = VK_FILTER_NEAREST;
+    si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+    VkSampler sampler;
+    IRAD_VK_TRY(vkCreateSampler(ctx.device(), &si, nullptr, &sampler));
+    pass->sampler_ = OwnedSampler(ctx.device(), sampler);
     auto pixels = GpuBuffer::create(ctx, VkDeviceSize(pass->width_) * pass->height_ * 16,
                                     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
     if (!pixels) return pixels.status();
@@ -25,7 +37,12 @@ Result<std::unique_ptr<ResolvePass>> ResolvePass::create(const VulkanContext& ct
 
     auto setLayout = createSetLayout(ctx, {{0, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_SHADER_STAGE_COMPUTE_BIT},
                                            {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
-                                           {2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT}});
+                                           {2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
+                                           {3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_COMPUTE_BIT},
+                                           {4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_COMPUTE_BIT},
+                                           {5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_COMPUTE_BIT},
+                                           {6, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_COMPUTE_BIT},
+                                           {7, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_SHADER_STAGE_COMPUTE_BIT}});
     if (!setLayout) return setLayout.status();
     pass->setLayout_ = std::move(*setLayout);
     auto layout = createPipelineLayout(ctx, {pass->setLayout_.get()}, sizeof(ResolvePush), VK_SHADER_STAGE_COMPUTE_BIT);
@@ -35,7 +52,9 @@ Result<std::unique_ptr<ResolvePass>> ResolvePass::create(const VulkanContext& ct
     if (!pipeline) return pipeline.status();
     pass->pipeline_ = std::move(*pipeline);
     auto set = createDescriptorSet(ctx, pass->setLayout_.get(),
-                                   {{VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1}, {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2}});
+                                   {{VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 2},
+                                    {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2},
+                                    {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4}});
     if (!set) return set.status();
     pass->set_ = std::move(*set);
     VkDescriptorImageInfo image{VK_NULL_HANDLE, accumulation.view(), VK_IMAGE_LAYOUT_GENERAL};
@@ -43,10 +62,15 @@ Result<std::unique_ptr<ResolvePass>> ResolvePass::create(const VulkanContext& ct
                                          {pass->counters_.handle(), 0, VK_WHOLE_SIZE}};
     writeImageDescriptors(ctx, pass->set_.set, 0, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, &image, 1);
     writeBufferDescriptors(ctx, pass->set_.set, 1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, buffers, 2);
+    VkDescriptorImageInfo targets[4];
+    for (int i = 0; i < 4; ++i) targets[i] = {sampler, gbuffer.target(i), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    writeImageDescriptors(ctx, pass->set_.set, 3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, targets, 4);
+    VkDescriptorImageInfo emissionImage{VK_NULL_HANDLE, emission.view(), VK_IMAGE_LAYOUT_GENERAL};
+    writeImageDescriptors(ctx, pass->set_.set, 7, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, &emissionImage, 1);
     return pass;
 }
 
-void ResolvePass::record(VkCommandBuffer cmd, float scale) const {
+void ResolvePass::record(VkCommandBuffer cmd, float scale, glm::vec3 cameraPosition, float pixelAngle) const {
     vkCmdFillBuffer(cmd, counters_.handle(), 0, 16, 0);
     VkMemoryBarrier toCompute{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
     toCompute.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
@@ -55,7 +79,7 @@ void ResolvePass::record(VkCommandBuffer cmd, float scale) const {
                          VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1, &toCompute, 0, nullptr, 0, nullptr);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.get());
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.get(), 0, 1, &set_.set, 0, nullptr);
-    ResolvePush push{width_, height_, scale};
+    ResolvePush push{width_, height_, scale, interleave_, glm::vec4(cameraPosition, pixelAngle)};
     vkCmdPushConstants(cmd, layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
     vkCmdDispatch(cmd, (width_ + 7) / 8, (height_ + 7) / 8, 1);
     VkMemoryBarrier toHost{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
@@ -63,6 +87,9 @@ void ResolvePass::record(VkCommandBuffer cmd, float scale) const {
     toHost.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
     vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &toHost, 0,
                          nullptr, 0, nullptr);
+    // The next pass's G-buffer and shading overwrite what this read (write after read).
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, 0, 0,
+                         nullptr, 0, nullptr, 0, nullptr);
 }
 
 Image ResolvePass::image() const {

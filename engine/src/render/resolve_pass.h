@@ -1,8 +1,11 @@
 // Vulkan compute resolves the accumulation image into a host-visible linear buffer and counts
-// non-finite values. Owns its pipeline, descriptor set and buffers.
+// non-finite values; with interleaved sampling it also filters the tiles' classes back together
+// (shaders/resolve.comp), reading the G-buffer of the last pass. Owns its pipeline, sampler,
+// descriptor set and buffers.
 #pragma once
 
 #include "irad/image.h"
+#include "render/gbuffer_pass.h"
 #include "render/pipeline_builder.h"
 #include "render/vk_memory.h"
 
@@ -10,20 +13,24 @@ namespace irad {
 
 class ResolvePass {
 public:
-    static Result<std::unique_ptr<ResolvePass>> create(const VulkanContext& ctx, const GpuImage& accumulation);
+    static Result<std::unique_ptr<ResolvePass>> create(const VulkanContext& ctx, const GpuImage& accumulation,
+                                                       const GpuImage& emission, const GBufferPass& gbuffer,
+                                                       uint32_t interleave);
     ResolvePass(const ResolvePass&) = delete;
     ResolvePass& operator=(const ResolvePass&) = delete;
 
     // scale multiplies radiance and coverage: passes / passes done for a running estimate.
-    void record(VkCommandBuffer cmd, float scale) const;
+    // camera: the camera position and a pixel's angular size, for the filter's footprint.
+    void record(VkCommandBuffer cmd, float scale, glm::vec3 cameraPosition, float pixelAngle) const;
     // After the recorded work has completed: the image, and how many values were not finite.
     Image image() const;
     uint32_t nonFiniteCount() const;
 
 private:
     ResolvePass() = default;
-    uint32_t width_ = 0, height_ = 0;
+    uint32_t width_ = 0, height_ = 0, interleave_ = 1;
     GpuBuffer pixels_, counters_;
+    OwnedSampler sampler_;
     OwnedSetLayout setLayout_;
     OwnedPipelineLayout layout_;
     OwnedPipeline pipeline_;

@@ -20,6 +20,9 @@ Result<std::unique_ptr<ShadingPass>> ShadingPass::create(const VulkanContext& ct
     auto accumulation = GpuImage::create(ctx, desc);
     if (!accumulation) return accumulation.status();
     pass->accumulation_ = std::move(*accumulation);
+    auto emission = GpuImage::create(ctx, desc);
+    if (!emission) return emission.status();
+    pass->emission_ = std::move(*emission);
 
     // Depth maps are compared by hand (D32 has no linear filtering on lavapipe), so nearest.
     VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
@@ -30,15 +33,15 @@ Result<std::unique_ptr<ShadingPass>> ShadingPass::create(const VulkanContext& ct
     IRAD_VK_TRY(vkCreateSampler(ctx.device(), &si, nullptr, &sampler));
     pass->sampler_ = OwnedSampler(ctx.device(), sampler);
 
-    auto rp = createRenderPass(ctx, {desc.format}, VK_FORMAT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_UNDEFINED,
-                               /*loadColor=*/true);
+    auto rp = createRenderPass(ctx, {desc.format, desc.format}, VK_FORMAT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL,
+                               VK_IMAGE_LAYOUT_UNDEFINED, /*loadColor=*/true);
     if (!rp) return rp.status();
     pass->renderPass_ = std::move(*rp);
-    VkImageView view = pass->accumulation_.view();
+    VkImageView views[2] = {pass->accumulation_.view(), pass->emission_.view()};
     VkFramebufferCreateInfo fb{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
     fb.renderPass = pass->renderPass_.get();
-    fb.attachmentCount = 1;
-    fb.pAttachments = &view;
+    fb.attachmentCount = 2;
+    fb.pAttachments = views;
     fb.width = width;
     fb.height = height;
     fb.layers = 1;
@@ -74,7 +77,7 @@ Result<std::unique_ptr<ShadingPass>> ShadingPass::create(const VulkanContext& ct
     pd.fragmentSpecialization = &specialization;
     pd.layout = pass->layout_.get();
     pd.renderPass = pass->renderPass_.get();
-    pd.colorAttachments = 1;
+    pd.colorAttachments = 2;
     pd.additiveBlend = true;
     auto pipeline = createGraphicsPipeline(ctx, pd);
     if (!pipeline) return pipeline.status();
@@ -134,16 +137,18 @@ Result<std::unique_ptr<ShadingPass>> ShadingPass::create(const VulkanContext& ct
 }
 
 void ShadingPass::recordClear(VkCommandBuffer cmd) const {
-    transitionImage(cmd, accumulation_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL,
-                    VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
-                    VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
-                    VK_ACCESS_TRANSFER_WRITE_BIT);
-    VkClearColorValue zero{};
-    VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-    vkCmdClearColorImage(cmd, accumulation_.handle(), VK_IMAGE_LAYOUT_GENERAL, &zero, 1, &range);
-    transitionImage(cmd, accumulation_, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_TRANSFER_BIT,
-                    VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
-                    VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT);
+    for (const GpuImage* image : {&accumulation_, &emission_}) {
+        transitionImage(cmd, *image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL,
+                        VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
+                        VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT,
+                        VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT);
+        VkClearColorValue zero{};
+        VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+        vkCmdClearColorImage(cmd, image->handle(), VK_IMAGE_LAYOUT_GENERAL, &zero, 1, &range);
+        transitionImage(cmd, *image, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                        VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
+                        VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT);
+    }
 }
 
 void ShadingPass::record(VkCommandBuffer cmd, const ShadingPush& push, uint32_t vplOffset) const {

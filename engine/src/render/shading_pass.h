@@ -1,7 +1,8 @@
 // The accumulation: a full-screen pass per batch that shades every G-buffer pixel with the
 // batch's VPLs (each tested against its shadow map) and adds the result, plus this pass's share
 // of the directly seen emission and coverage, into the RGBA32F accumulation image with
-// ONE/ONE blending. Owns the accumulation image, render pass, framebuffer and pipeline.
+// ONE/ONE blending (with interleaved sampling, emission and coverage into a second image).
+// Owns the accumulation images, render pass, framebuffer and pipeline.
 // The receivers' BRDF follows the G-buffer: Lambertian rho/pi, or glTF's metallic-roughness
 // BRDF (render/brdf.h) when the G-buffer has its specular target (a specialisation of
 // shade.frag; the camera position comes from the camera buffer).
@@ -28,6 +29,8 @@ struct ShadingPush {
     float minDistance2 = 0;     // ClampKind::Distance: G = cos cos / max(d^2, this); 0: off
     glm::vec4 sceneCenter{0};
     float nearPlane = 0;        // the cube maps store near / (major-axis distance)
+    uint32_t interleave = 1;    // interleaved sampling over T x T tiles (shade.frag); 1: off
+    uint32_t classOffset = 0;   // the pass's rotation of VPLs over the tile's pixel classes
 };
 
 class ShadingPass {
@@ -45,11 +48,13 @@ public:
     void record(VkCommandBuffer cmd, const ShadingPush& push, uint32_t vplOffset) const;
 
     const GpuImage& accumulation() const { return accumulation_; }
+    // Emission seen directly and coverage, when interleaved sampling keeps them apart (else 0).
+    const GpuImage& emission() const { return emission_; }
 
 private:
     ShadingPass() = default;
     uint32_t width_ = 0, height_ = 0;
-    GpuImage accumulation_;
+    GpuImage accumulation_, emission_;
     OwnedSampler sampler_;
     OwnedRenderPass renderPass_;
     OwnedFramebuffer framebuffer_;
