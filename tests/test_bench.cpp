@@ -176,7 +176,7 @@ TEST(ReferenceCache, SecondIdenticalRequestIsACacheHit) {
 const char* kExpectedHeader =
     "kind,factor,scene,scene_hash,sampler,paths,spp,width,height,shadow_res,clamp,max_bounces,seed,vpls,levels,"
     "walk_s,shadow_s,shading_s,resolve_s,total_s,relRMSE,relRMSE_lit,relMSE,mean_ratio_r,mean_ratio_g,mean_ratio_b,"
-    "mean_ratio_lit_r,mean_ratio_lit_g,mean_ratio_lit_b,relRMSE_lit_vs_base,ref_spp";
+    "mean_ratio_lit_r,mean_ratio_lit_g,mean_ratio_lit_b,relRMSE_lit_vs_base,ref_spp,interleave";
 
 TEST(Bench, TinySweepWritesWellFormedCsvPlotAndSummary) {
     std::string cache = freshCache("bench_tiny_cache"), dir = outputPath("bench_tiny");
@@ -184,7 +184,7 @@ TEST(Bench, TinySweepWritesWellFormedCsvPlotAndSummary) {
     const std::string args = "bench -o " + dir +
                              " --width 16 --height 16 --samplers halton --min-paths 4 --max-paths 16 --ref-spp 16"
                              " --pt-max-spp 2 --max-seconds 1000 --base-paths 8 --floor-paths 0"
-                             " --shadow-res-values 32 --clamp-values none --sizes 2";
+                             " --shadow-res-values 32 --clamp-values none --sizes 2 --interleave-values 2";
     CommandResult r = irad(args, cache);
     ASSERT_EQ(r.exitCode, 0) << r.output;
 
@@ -195,8 +195,8 @@ TEST(Bench, TinySweepWritesWellFormedCsvPlotAndSummary) {
     std::map<std::string, size_t> col;
     for (size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
     // 2 path-tracer rows (1, 2 spp), the halton series N = 4, 8, 16 (N = 8 is also the base of the
-    // one-factor sweep), one shadow-res row and one size row.
-    ASSERT_EQ(lines.size(), 1u + 2 + 3 + 2) << readFile(dir + "/bench.csv");
+    // one-factor sweep), one shadow-res row, one size row and one interleave row.
+    ASSERT_EQ(lines.size(), 1u + 2 + 3 + 3) << readFile(dir + "/bench.csv");
     const std::vector<std::string> textColumns{"kind", "factor", "scene", "scene_hash", "sampler"};
     std::vector<double> seriesN;
     std::map<std::string, int> factors;
@@ -218,12 +218,13 @@ TEST(Bench, TinySweepWritesWellFormedCsvPlotAndSummary) {
             EXPECT_GT(std::stod(f[col["relRMSE_lit"]]), 0) << lines[i];
         }
         if (f[col["factor"]] == "paths") seriesN.push_back(std::stod(f[col["paths"]]));
-        if (f[col["factor"]] == "shadow-res" || f[col["factor"]] == "size") {
+        if (f[col["factor"]] == "shadow-res" || f[col["factor"]] == "size" || f[col["factor"]] == "interleave") {
             EXPECT_FALSE(f[col["relRMSE_lit_vs_base"]].empty()) << lines[i];
         }
         if (f[col["factor"]] == "size") {
             EXPECT_EQ(f[col["width"]], "8");
         }
+        EXPECT_EQ(f[col["interleave"]], f[col["factor"]] == "interleave" ? "2" : "1") << lines[i];
         EXPECT_EQ(f[col["scene"]], "builtin:cornell-box");
         EXPECT_EQ(f[col["ref_spp"]], "16");
     }
@@ -231,6 +232,7 @@ TEST(Bench, TinySweepWritesWellFormedCsvPlotAndSummary) {
     EXPECT_EQ(factors["paths"], 3);
     EXPECT_EQ(factors["shadow-res"], 1);
     EXPECT_EQ(factors["size"], 1);
+    EXPECT_EQ(factors["interleave"], 1);
     EXPECT_EQ(seriesN, (std::vector<double>{4, 8, 16}));  // monotone, doubling
 
     expectPng(dir + "/bench.png", 1000, 680);
@@ -242,7 +244,7 @@ TEST(Bench, TinySweepWritesWellFormedCsvPlotAndSummary) {
     // The second run reuses the reference, and the CSV cached for `render --target-error`.
     CommandResult again = irad("bench -o " + dir + "/again --width 16 --height 16 --samplers halton --min-paths 4"
                                " --max-paths 4 --ref-spp 16 --pt-max-spp 0 --floor-paths 0 --shadow-res-values none"
-                               " --clamp-values none --sizes none",
+                               " --clamp-values none --sizes none --interleave-values none",
                                cache);
     ASSERT_EQ(again.exitCode, 0) << again.output;
     EXPECT_NE(again.output.find("reference: cache hit " + cache + "/reference-cornell-box-16x16-16spp-"),

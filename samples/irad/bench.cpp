@@ -174,12 +174,12 @@ private:
     };
 
     std::string key(const RenderSettings& s) const {
-        return fmt("%s/%u/%u/%u/%g/%ux%u", samplerName(s.sampler), s.paths, s.maxBounces, s.shadowResolution,
-                   double(s.clamp), s.width, s.height);
+        return fmt("%s/%u/%u/%u/%g/%ux%u/%u", samplerName(s.sampler), s.paths, s.maxBounces, s.shadowResolution,
+                   double(s.clamp), s.width, s.height, s.interleave);
     }
     bool isBaseLike(const RenderSettings& s) const {
         return s.sampler == base_.sampler && s.shadowResolution == base_.shadowResolution && s.clamp == base_.clamp &&
-               s.width == base_.width && s.height == base_.height;
+               s.width == base_.width && s.height == base_.height && s.interleave == base_.interleave;
     }
     const Image& referenceFor(uint32_t width) {
         uint32_t d = base_.width / width;
@@ -238,6 +238,7 @@ std::optional<size_t> Bench::point(const RenderSettings& s, const std::string& f
     r.clamp = s.clamp;
     r.maxBounces = s.maxBounces;
     r.seed = s.seed;
+    r.interleave = s.interleave;
     r.vpls = best.vplCount;
     r.levels = best.levels;
     r.walkS = best.walkSeconds, r.shadowS = best.shadowSeconds, r.shadingS = best.shadingSeconds;
@@ -380,6 +381,12 @@ bool Bench::oneFactor(uint32_t paths) {
         RenderSettings s = b;
         s.clamp = c;
         if (!run(s, "clamp", baseCopy.totalS, 1)) return false;
+    }
+    for (uint32_t t : opt_.interleaveValues) {
+        if (t == b.interleave) continue;
+        RenderSettings s = b;
+        s.interleave = t;
+        if (!run(s, "interleave", baseCopy.totalS - baseCopy.shadingS * (1 - 1.0 / (t * t)), 1)) return false;
     }
     for (uint32_t d : opt_.sizeDivisors) {
         if (d <= 1 || b.width / d < 1 || b.height / d < 1 || b.width % d || b.height % d) {
@@ -545,7 +552,8 @@ int Bench::run() {
     ok = error_.empty();
     for (SamplerKind k : opt_.samplers)
         if (ok) ok = series(k);
-    if (ok && (!opt_.shadowResValues.empty() || !opt_.clampValues.empty() || !opt_.sizeDivisors.empty())) {
+    if (ok && (!opt_.shadowResValues.empty() || !opt_.clampValues.empty() || !opt_.sizeDivisors.empty() ||
+               !opt_.interleaveValues.empty())) {
         ok = oneFactor(base_.paths);
         if (ok && opt_.floorPaths && opt_.floorPaths != base_.paths) ok = oneFactor(opt_.floorPaths);
     }

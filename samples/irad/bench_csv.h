@@ -3,7 +3,7 @@
 //
 // Columns (header row first; numbers in C locale; "" where a column does not apply):
 //   kind             irad | pathtracer
-//   factor           paths (the N series of a sampler), shadow-res, clamp, size (one factor varied
+//   factor           paths (the N series of a sampler), shadow-res, clamp, size, interleave (one factor varied
 //                    around the base settings), base (a base point no series produced),
 //                    pathtracer (the reference path tracer at increasing spp)
 //   scene            scene name (builtin:cornell-box or the file given)
@@ -25,6 +25,7 @@
 //                    settings' image at the same N (box-filtered down for size rows): the change
 //                    this factor alone makes, free of the reference's noise
 //   ref_spp          samples per pixel of the converged reference
+//   interleave       --interleave tile side T (1: off; 1 when a CSV has no such column)
 #pragma once
 
 #include <cstdint>
@@ -49,6 +50,7 @@ struct BenchRow {
     double meanRatio[3] = {0, 0, 0}, meanRatioLit[3] = {0, 0, 0};
     std::optional<double> relRmseLitVsBase;
     uint64_t refSpp = 0;
+    uint32_t interleave = 1;
 };
 
 extern const char* kBenchCsvHeader;

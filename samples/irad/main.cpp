@@ -47,7 +47,7 @@ double secondsSince(std::chrono::steady_clock::time_point t) {
 
 // --target-error: the cheapest row of the bench CSV (--bench-csv, else this scene's latest bench
 // in the cache) reaching relRMSE_lit <= E at this image size (else at the CSV's largest size)
-// sets N, the sampler, the shadow resolution and the clamp.
+// sets N, the sampler, the shadow resolution, the clamp and the interleaving.
 Status applyTargetError(cli::RenderOptions& opt, const Scene& scene) {
     const std::string sceneName = cli::sceneDisplayName(opt.scene);
     std::string csv = opt.benchCsv.empty() ? cli::benchCachePath(sceneName, cli::sceneContentHash(scene)) : opt.benchCsv;
@@ -83,10 +83,12 @@ Status applyTargetError(cli::RenderOptions& opt, const Scene& scene) {
     opt.settings.sampler = *sampler;
     opt.settings.shadowResolution = r.shadowRes;
     opt.settings.clamp = float(r.clamp);
+    opt.settings.interleave = r.interleave;
     std::snprintf(buf, sizeof buf,
-                  "target-error %g: %s N=%llu shadow-res %u clamp %g (measured relRMSE_lit %.4g in %.3g s at %ux%u; %s)",
+                  "target-error %g: %s N=%llu shadow-res %u clamp %g interleave %u (measured relRMSE_lit %.4g in %.3g s "
+                  "at %ux%u; %s)",
                   *opt.targetError, r.sampler.c_str(), static_cast<unsigned long long>(r.paths), r.shadowRes, r.clamp,
-                  r.relRmseLit, r.totalS, r.width, r.height, csv.c_str());
+                  r.interleave, r.relRmseLit, r.totalS, r.width, r.height, csv.c_str());
     std::fprintf(stderr, "%s\n", buf);
     if (r.width != opt.settings.width || r.height != opt.settings.height)
         std::fprintf(stderr, "target-error: measured at %ux%u, not at this image's %ux%u; the error here may differ\n",
