@@ -11,6 +11,16 @@ Result<OwnedShader> createShader(const VulkanContext& ctx, const uint32_t* code,
     return OwnedShader(ctx.device(), module);
 }
 
+Result<OwnedSampler> createNearestSampler(const VulkanContext& ctx) {
+    VkSamplerCreateInfo info{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    info.magFilter = info.minFilter = VK_FILTER_NEAREST;
+    info.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    info.addressModeU = info.addressModeV = info.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+    VkSampler sampler = VK_NULL_HANDLE;
+    IRAD_VK_TRY(vkCreateSampler(ctx.device(), &info, nullptr, &sampler));
+    return OwnedSampler(ctx.device(), sampler);
+}
+
 Result<OwnedDescriptorSet> createDescriptorSet(const VulkanContext& ctx, VkDescriptorSetLayout layout,
                                                const std::vector<VkDescriptorPoolSize>& sizes) {
     VkDescriptorPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};

@@ -49,6 +49,10 @@ using OwnedSampler = VkOwned<VkSampler, &vkDestroySampler>;
 
 Result<OwnedShader> createShader(const VulkanContext& ctx, const uint32_t* code, size_t bytes);
 
+// Nearest, clamp to edge: for reading depth maps (D32 has no linear filtering on lavapipe) and
+// G-buffer texels as they are.
+Result<OwnedSampler> createNearestSampler(const VulkanContext& ctx);
+
 // One descriptor set in a pool of its own (irad's passes each bind one set for their lifetime).
 struct OwnedDescriptorSet {
     OwnedDescriptorPool pool;

@@ -20,13 +20,9 @@ Result<std::unique_ptr<ResolvePass>> ResolvePass::create(const VulkanContext& ct
     pass->width_ = accumulation.desc().width;
     pass->height_ = accumulation.desc().height;
     pass->interleave_ = interleave;
-    VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
-    si.magFilter = si.minFilter = VK_FILTER_NEAREST;
-    si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
-    si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-    VkSampler sampler;
-    IRAD_VK_TRY(vkCreateSampler(ctx.device(), &si, nullptr, &sampler));
-    pass->sampler_ = OwnedSampler(ctx.device(), sampler);
+    auto sampler = createNearestSampler(ctx);
+    if (!sampler) return sampler.status();
+    pass->sampler_ = std::move(*sampler);
     auto pixels = GpuBuffer::create(ctx, VkDeviceSize(pass->width_) * pass->height_ * 16,
                                     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
     if (!pixels) return pixels.status();
@@ -63,7 +59,8 @@ Result<std::unique_ptr<ResolvePass>> ResolvePass::create(const VulkanContext& ct
     writeImageDescriptors(ctx, pass->set_.set, 0, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, &image, 1);
     writeBufferDescriptors(ctx, pass->set_.set, 1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, buffers, 2);
     VkDescriptorImageInfo targets[4];
-    for (int i = 0; i < 4; ++i) targets[i] = {sampler, gbuffer.target(i), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    for (int i = 0; i < 4; ++i)
+        targets[i] = {pass->sampler_.get(), gbuffer.target(i), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     writeImageDescriptors(ctx, pass->set_.set, 3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, targets, 4);
     VkDescriptorImageInfo emissionImage{VK_NULL_HANDLE, emission.view(), VK_IMAGE_LAYOUT_GENERAL};
     writeImageDescriptors(ctx, pass->set_.set, 7, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, &emissionImage, 1);

@@ -25,13 +25,10 @@ Result<std::unique_ptr<ShadingPass>> ShadingPass::create(const VulkanContext& ct
     pass->emission_ = std::move(*emission);
 
     // Depth maps are compared by hand (D32 has no linear filtering on lavapipe), so nearest.
-    VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
-    si.magFilter = si.minFilter = VK_FILTER_NEAREST;
-    si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
-    si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-    VkSampler sampler;
-    IRAD_VK_TRY(vkCreateSampler(ctx.device(), &si, nullptr, &sampler));
-    pass->sampler_ = OwnedSampler(ctx.device(), sampler);
+    auto nearest = createNearestSampler(ctx);
+    if (!nearest) return nearest.status();
+    pass->sampler_ = std::move(*nearest);
+    VkSampler sampler = pass->sampler_.get();
 
     auto rp = createRenderPass(ctx, {desc.format, desc.format}, VK_FORMAT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL,
                                VK_IMAGE_LAYOUT_UNDEFINED, /*loadColor=*/true);
