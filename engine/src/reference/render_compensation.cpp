@@ -21,34 +21,6 @@
 #include "walk/vpl_placement.h"
 
 namespace irad {
-namespace {
-
-uint64_t mix64(uint64_t z) {
-    z += 0x9e3779b97f4a7c15ULL;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-}
-
-// The VPLs RenderSession::Impl::begin renders for these settings: the same walk call.
-// (Keep in step with render_session.cpp.)
-std::vector<Vpl> rendererVpls(const SceneGeometry& geometry, const RayScene& rays, const LightSampler& lights,
-                              const CameraSetup& camera, const RenderSettings& settings) {
-    WalkSettings ws;
-    ws.paths = settings.paths;
-    ws.sampler = settings.sampler;
-    ws.seed = settings.seed;
-    ws.maxBounces = settings.maxBounces;
-    ws.maxVpls = settings.maxVpls;
-    PlacementSettings placement;
-    placement.placement = settings.placement;
-    placement.width = settings.width;
-    placement.height = settings.height;
-    placement.clamp = settings.clamp;
-    return placeVpls(geometry, rays, lights, camera, ws, placement).walk.vpls;
-}
-
-}  // namespace
 
 Status addCompensation(Image& image, const Image& compensation) {
     if (image.width != compensation.width || image.height != compensation.height)
@@ -86,7 +58,8 @@ Result<Image> renderClampCompensation(const Scene& scene, const RenderSettings& 
     LightSampler lights(geometry);
     if (lights.empty())
         return Status::failure(scene.source + ": no light emits (every emitter has zero power or zero area)");
-    std::vector<Vpl> vpls = rendererVpls(geometry, **rays, lights, *camera, settings);
+    // The renderer's VPLs for these settings (the walk is deterministic).
+    std::vector<Vpl> vpls = placeVpls(geometry, **rays, lights, *camera, settings).walk.vpls;
     local.vplCount = vpls.size();
     ClampCompensation tracer(geometry, **rays, vpls, ClampModel::of(settings, geometry.radius()),
                              usesGltfBrdf(geometry, settings.brdf), std::max(1, compensation.maxDepth));
@@ -99,7 +72,7 @@ Result<Image> renderClampCompensation(const Scene& scene, const RenderSettings& 
         for (uint32_t y; (y = nextRow.fetch_add(1)) < settings.height;) {
             for (uint32_t x = 0; x < settings.width; ++x) {
                 uint64_t pixel = uint64_t(y) * settings.width + x;
-                Pcg32 rng(mix64(compensation.seed ^ mix64(pixel)), pixel);
+                Pcg32 rng(hashCombine(compensation.seed, pixel), pixel);
                 glm::dvec3 sum(0);
                 for (uint32_t k = 0; k < spp; ++k) {
                     // The passes' sub-pixel jitters (RenderSession::writeCameras): Halton (2, 3).

@@ -19,15 +19,8 @@
 namespace irad {
 namespace {
 
-// SplitMix64's finaliser: nearby (seed, pixel) pairs give unrelated generator states.
-uint64_t mix64(uint64_t z) {
-    z += 0x9e3779b97f4a7c15ULL;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-}
-
-Pcg32 pixelGenerator(uint64_t seed, uint64_t pixel) { return Pcg32(mix64(seed ^ mix64(pixel)), pixel); }
+// Nearby (seed, pixel) pairs give unrelated generator states.
+Pcg32 pixelGenerator(uint64_t seed, uint64_t pixel) { return Pcg32(hashCombine(seed, pixel), pixel); }
 
 // Box filter: the average over uniformly distributed points of the pixel's area.
 void renderPixel(const PathTracer& tracer, const CameraRays& camera, const ReferenceSettings& s, uint32_t px,

@@ -139,10 +139,9 @@ void describeWalk(const SceneGeometry& geometry, const LightSampler& lights, con
 
 }  // namespace
 
-Result<std::unique_ptr<RenderSession>> RenderSession::Impl::begin(const VulkanContext& ctx, const Scene& scene,
-                                                                  const RenderSettings& settings,
-                                                                  const ProgressCallback& progress) {
-    auto start = Clock::now();
+// What every session starts from: the settings and scene checked, the scene's geometry, the camera.
+Result<std::unique_ptr<RenderSession::Impl>> RenderSession::Impl::prepare(const VulkanContext& ctx, const Scene& scene,
+                                                                          const RenderSettings& settings) {
     if (Status s = checkSettings(settings, ctx); !s) return s;
     if (Status s = validateScene(scene); !s) return s;
     auto impl = std::make_unique<Impl>();
@@ -154,6 +153,17 @@ Result<std::unique_ptr<RenderSession>> RenderSession::Impl::begin(const VulkanCo
     auto camera = cameraFor(*m.geometry, settings.camera);
     if (!camera) return camera.status();
     m.camera = *camera;
+    return impl;
+}
+
+Result<std::unique_ptr<RenderSession>> RenderSession::Impl::begin(const VulkanContext& ctx, const Scene& scene,
+                                                                  const RenderSettings& settings,
+                                                                  const ProgressCallback& progress) {
+    auto start = Clock::now();
+    auto prepared = prepare(ctx, scene, settings);
+    if (!prepared) return prepared.status();
+    std::unique_ptr<Impl> impl = std::move(*prepared);
+    Impl& m = *impl;
     LightSampler lights(*m.geometry);
     if (lights.empty())
         return Status::failure(scene.source + ": no light emits (every emitter has zero power or zero area)");
@@ -163,18 +173,7 @@ Result<std::unique_ptr<RenderSession>> RenderSession::Impl::begin(const VulkanCo
     auto walkStart = Clock::now();
     auto rays = RayScene::build(*m.geometry);
     if (!rays) return Status::failure(scene.source + ": " + rays.message());
-    WalkSettings ws;
-    ws.paths = settings.paths;
-    ws.sampler = settings.sampler;
-    ws.seed = settings.seed;
-    ws.maxBounces = settings.maxBounces;
-    ws.maxVpls = settings.maxVpls;
-    PlacementSettings placement;
-    placement.placement = settings.placement;
-    placement.width = settings.width;
-    placement.height = settings.height;
-    placement.clamp = settings.clamp;
-    PlacementResult placed = placeVpls(*m.geometry, **rays, lights, m.camera, ws, placement);
+    PlacementResult placed = placeVpls(*m.geometry, **rays, lights, m.camera, settings);
     WalkResult walk = std::move(placed.walk);
     m.stats.walkSeconds = secondsSince(walkStart);
     m.stats.vplCount = walk.vpls.size();
@@ -195,17 +194,10 @@ Result<std::unique_ptr<RenderSession>> RenderSession::Impl::beginWithVpls(const 
                                                                           std::shared_ptr<GpuScene> gpuScene,
                                                                           uint64_t jitterOffset) {
     auto start = Clock::now();
-    if (Status s = checkSettings(settings, ctx); !s) return s;
-    if (Status s = validateScene(scene); !s) return s;
-    auto impl = std::make_unique<Impl>();
+    auto prepared = prepare(ctx, scene, settings);
+    if (!prepared) return prepared.status();
+    std::unique_ptr<Impl> impl = std::move(*prepared);
     Impl& m = *impl;
-    m.ctx = &ctx;
-    m.settings = settings;
-    m.scene = scene;
-    m.geometry = std::make_unique<SceneGeometry>(m.scene);
-    auto camera = cameraFor(*m.geometry, settings.camera);
-    if (!camera) return camera.status();
-    m.camera = *camera;
     m.gpuScene = std::move(gpuScene);
     m.jitterOffset = jitterOffset;
     m.stats.vplCount = vpls.size();

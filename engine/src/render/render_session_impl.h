@@ -18,6 +18,8 @@
 namespace irad {
 
 struct RenderSession::Impl {
+    static Result<std::unique_ptr<Impl>> prepare(const VulkanContext& ctx, const Scene& scene,
+                                                 const RenderSettings& settings);
     static Result<std::unique_ptr<RenderSession>> begin(const VulkanContext& ctx, const Scene& scene,
                                                         const RenderSettings& settings, const ProgressCallback& progress);
     // Begins a session on VPLs the caller made instead of a walk (the dynamic renderer's

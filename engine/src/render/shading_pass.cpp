@@ -80,23 +80,13 @@ Result<std::unique_ptr<ShadingPass>> ShadingPass::create(const VulkanContext& ct
     if (!pipeline) return pipeline.status();
     pass->pipeline_ = std::move(*pipeline);
 
-    VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 7},
-                                     {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC, 1},
-                                     {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1}};
-    VkDescriptorPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    poolInfo.maxSets = 1;
-    poolInfo.poolSizeCount = 3;
-    poolInfo.pPoolSizes = sizes;
-    VkDescriptorPool pool;
-    IRAD_VK_TRY(vkCreateDescriptorPool(ctx.device(), &poolInfo, nullptr, &pool));
-    pass->pool_ = OwnedDescriptorPool(ctx.device(), pool);
-    VkDescriptorSetLayout sl = pass->setLayout_.get();
-    VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-    alloc.descriptorPool = pool;
-    alloc.descriptorSetCount = 1;
-    alloc.pSetLayouts = &sl;
-    IRAD_VK_TRY(vkAllocateDescriptorSets(ctx.device(), &alloc, &pass->set_));
-
+    auto set = createDescriptorSet(ctx, pass->setLayout_.get(),
+                                   {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 7},
+                                    {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC, 1},
+                                    {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1}});
+    if (!set) return set.status();
+    pass->set_ = std::move(*set);
+    const VkDescriptorSet ds = pass->set_.set;
     VkDescriptorImageInfo images[6];
     for (int i = 0; i < 4; ++i) images[i] = {sampler, gbuffer.target(i), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     images[4] = {sampler, shadows.cubeArrayView(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
@@ -104,32 +94,10 @@ Result<std::unique_ptr<ShadingPass>> ShadingPass::create(const VulkanContext& ct
     VkDescriptorBufferInfo buffer{vpls, 0, passBytes};
     VkDescriptorImageInfo specularImage{sampler, gbuffer.target(specular ? 4 : 2), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     VkDescriptorBufferInfo cameraBuffer{cameras, 0, camerasSize};
-    VkWriteDescriptorSet writes[4]{};
-    writes[0] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    writes[0].dstSet = pass->set_;
-    writes[0].dstBinding = 0;
-    writes[0].descriptorCount = 6;
-    writes[0].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-    writes[0].pImageInfo = images;
-    writes[1] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    writes[1].dstSet = pass->set_;
-    writes[1].dstBinding = 6;
-    writes[1].descriptorCount = 1;
-    writes[1].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC;
-    writes[1].pBufferInfo = &buffer;
-    writes[2] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    writes[2].dstSet = pass->set_;
-    writes[2].dstBinding = 7;
-    writes[2].descriptorCount = 1;
-    writes[2].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-    writes[2].pImageInfo = &specularImage;
-    writes[3] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    writes[3].dstSet = pass->set_;
-    writes[3].dstBinding = 8;
-    writes[3].descriptorCount = 1;
-    writes[3].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    writes[3].pBufferInfo = &cameraBuffer;
-    vkUpdateDescriptorSets(ctx.device(), 4, writes, 0, nullptr);
+    writeImageDescriptors(ctx, ds, 0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, images, 6);
+    writeBufferDescriptors(ctx, ds, 6, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC, &buffer, 1);
+    writeImageDescriptors(ctx, ds, 7, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &specularImage, 1);
+    writeBufferDescriptors(ctx, ds, 8, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &cameraBuffer, 1);
     return pass;
 }
 
@@ -159,7 +127,7 @@ void ShadingPass::record(VkCommandBuffer cmd, const ShadingPush& push, uint32_t 
     vkCmdSetViewport(cmd, 0, 1, &viewport);
     vkCmdSetScissor(cmd, 0, 1, &scissor);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_.get());
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &set_, 1, &vplOffset);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &set_.set, 1, &vplOffset);
     vkCmdPushConstants(cmd, layout_.get(), VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push), &push);
     vkCmdDraw(cmd, 3, 1, 0, 0);
     vkCmdEndRenderPass(cmd);

@@ -61,8 +61,7 @@ private:
     OwnedSetLayout setLayout_;
     OwnedPipelineLayout layout_;
     OwnedPipeline pipeline_;
-    OwnedDescriptorPool pool_;
-    VkDescriptorSet set_ = VK_NULL_HANDLE;
+    OwnedDescriptorSet set_;
 };
 
 }  // namespace irad

@@ -9,11 +9,6 @@
 #include "sampling/point_set.h"
 
 namespace irad {
-namespace {
-
-// Indexed by SamplerKind, in its declaration order.
-constexpr std::array<const char*, 4> kSamplerNames = {"halton", "hammersley", "scrambled",
-                                                      "random"};
 
 // SplitMix64's output function (Steele, Lea, Flood 2014): a bijection on 64 bits in which
 // every input bit flips about half the output bits, so neighbouring indices give unrelated
@@ -25,8 +20,13 @@ uint64_t splitMix64(uint64_t x) {
     return x ^ (x >> 31);
 }
 
-// A bijection in v for every h: distinct values hashed into one h never collide.
 uint64_t hashCombine(uint64_t h, uint64_t v) { return splitMix64(h ^ splitMix64(v)); }
+
+namespace {
+
+// Indexed by SamplerKind, in its declaration order.
+constexpr std::array<const char*, 4> kSamplerNames = {"halton", "hammersley", "scrambled",
+                                                      "random"};
 
 // The fallback past the prime table: one double of a PCG32 stream seeded by (seed, i, dim).
 double hashedUniform(uint64_t seed, uint64_t i, uint32_t dim) {

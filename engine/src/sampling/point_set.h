@@ -49,4 +49,10 @@ private:
     uint64_t state_ = 0, inc_ = 0;
 };
 
+// SplitMix64's output function: a bijection on 64 bits, neighbouring inputs give unrelated
+// outputs (seeds for Pcg32 from indices).
+uint64_t splitMix64(uint64_t x);
+// A bijection in v for every h: a seed from a pair, e.g. (seed, pixel); distinct v never collide.
+uint64_t hashCombine(uint64_t h, uint64_t v);
+
 }  // namespace irad

@@ -34,12 +34,8 @@ std::string format(double v, int precision = 3) {
     return s.str();
 }
 
-uint64_t mixSeed(uint64_t seed, uint64_t salt) {
-    uint64_t z = seed + 0x9e3779b97f4a7c15ULL * (salt + 1);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-}
+// Independent seeds per salt: SplitMix64 along the golden-ratio sequence from the seed.
+uint64_t mixSeed(uint64_t seed, uint64_t salt) { return splitMix64(seed + 0x9e3779b97f4a7c15ULL * salt); }
 
 // Runs fn(i) for i < n on `threads` threads, in chunks taken in order; fn must only write to
 // slot i of its outputs, so the result does not depend on the thread count.
@@ -752,6 +748,22 @@ std::vector<size_t> systematicSelect(const std::vector<double>& q, double u) {
         before = after;
     }
     return kept;
+}
+
+PlacementResult placeVpls(const SceneGeometry& geometry, const RayScene& rays, const LightSampler& lights,
+                          const CameraSetup& camera, const RenderSettings& settings) {
+    WalkSettings ws;
+    ws.paths = settings.paths;
+    ws.sampler = settings.sampler;
+    ws.seed = settings.seed;
+    ws.maxBounces = settings.maxBounces;
+    ws.maxVpls = settings.maxVpls;
+    PlacementSettings placement;
+    placement.placement = settings.placement;
+    placement.width = settings.width;
+    placement.height = settings.height;
+    placement.clamp = settings.clamp;
+    return placeVpls(geometry, rays, lights, camera, ws, placement);
 }
 
 PlacementResult placeVpls(const SceneGeometry& geometry, const RayScene& rays, const LightSampler& lights,

@@ -109,6 +109,10 @@ struct PlacementResult {
 // Light returns exactly quasiRandomWalk(geometry, rays, lights, walk).
 PlacementResult placeVpls(const SceneGeometry& geometry, const RayScene& rays, const LightSampler& lights,
                           const CameraSetup& camera, const WalkSettings& walk, const PlacementSettings& settings);
+// The VPLs Renderer::render makes for `settings` (its walk and placement settings): the one call
+// both the render session and the clamp compensation make, so that they see the same VPLs.
+PlacementResult placeVpls(const SceneGeometry& geometry, const RayScene& rays, const LightSampler& lights,
+                          const CameraSetup& camera, const RenderSettings& settings);
 
 // The pieces of step 5, exposed for the tests.
 // Inclusion probabilities q_i = min(1, lambda ((1 - defensive) s_i / sum s + defensive / n)) with
