@@ -11,7 +11,6 @@
 #include <map>
 #include <sstream>
 #include <string>
-#include <sys/stat.h>
 #include <vector>
 
 #include "irad/image.h"
@@ -20,6 +19,7 @@
 using irad::test::CommandResult;
 using irad::test::iradBinary;
 using irad::test::outputPath;
+using irad::test::fileExists;
 using irad::test::runCommand;
 
 namespace {
@@ -41,11 +41,6 @@ std::string readFile(const std::string& path) {
     std::stringstream s;
     s << in.rdbuf();
     return s.str();
-}
-
-bool fileExists(const std::string& path) {
-    struct stat st;
-    return stat(path.c_str(), &st) == 0;
 }
 
 std::vector<std::string> splitLines(const std::string& text) {

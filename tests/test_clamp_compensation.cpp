@@ -13,6 +13,7 @@
 #include <vector>
 #include <glm/glm.hpp>
 
+#include "glossy_cornell_box.h"
 #include "irad/compare.h"
 #include "irad/reference.h"
 #include "irad/renderer.h"
@@ -24,6 +25,8 @@
 
 namespace irad {
 namespace {
+
+using test::glossyCornellBox;
 
 RenderSettings small(uint32_t size, uint32_t paths, float clamp) {
     RenderSettings s;
@@ -144,27 +147,6 @@ TEST(ClampCompensation, AddsBackWhatTheClampTook) {
     for (float v : compensation->rgba) ASSERT_TRUE(std::isfinite(v) && v >= 0.0f);
     const float* middle = compensation->pixel(16, 14);
     EXPECT_EQ(middle[0] + middle[1] + middle[2], 0.0f) << "the middle of the back wall is far from every other surface";
-}
-
-// The glossy Cornell box of tests/test_specular.cpp: glossy white walls (roughness 0.4),
-// copper blocks (metal, roughness 0.3).
-Scene glossyCornellBox() {
-    Scene scene = cornellBox();
-    scene.source = "glossy Cornell box";
-    scene.materials[0].roughness = 0.4f;
-    Material metal;
-    metal.name = "copper";
-    metal.baseColor = {0.95f, 0.64f, 0.54f};
-    metal.metallic = 1.0f;
-    metal.roughness = 0.3f;
-    scene.materials.push_back(metal);
-    Primitive& walls = scene.meshes[0].primitives[0];
-    Primitive blocks = walls;
-    blocks.material = int(scene.materials.size()) - 1;
-    blocks.indices.assign(walls.indices.begin() + 18, walls.indices.end());
-    walls.indices.resize(18);
-    scene.meshes[0].primitives.push_back(blocks);
-    return scene;
 }
 
 // The table (not run by default: minutes on lavapipe):

@@ -4,7 +4,6 @@
 
 #include <cstdio>
 #include <fstream>
-#include <sys/stat.h>
 
 #include "test_support.h"
 
@@ -12,32 +11,21 @@ using irad::test::CommandResult;
 using irad::test::dataPath;
 using irad::test::iradBinary;
 using irad::test::outputPath;
+using irad::test::runIrad;
+using irad::test::fileExists;
+using irad::test::lastLine;
 using irad::test::runCommand;
 
 namespace {
 
-bool fileExists(const std::string& path) {
-    struct stat st;
-    return stat(path.c_str(), &st) == 0;
-}
-
-CommandResult irad(const std::string& args) { return runCommand(iradBinary() + " " + args); }
-
 // A small, quick render of the built-in box.
 const char* kSmall = "--width 24 --height 24 --paths 16 --shadow-res 16";
-
-std::string lastLine(const std::string& text) {
-    std::string t = text;
-    while (!t.empty() && t.back() == '\n') t.pop_back();
-    size_t nl = t.rfind('\n');
-    return nl == std::string::npos ? t : t.substr(nl + 1);
-}
 
 // A failure leaves exactly one line starting "irad: " and mentioning every fragment given.
 void expectFailure(const std::string& args, std::initializer_list<const char*> fragments, int code = 1) {
     std::string out = outputPath("cli_should_not_exist.exr");
     std::remove(out.c_str());
-    CommandResult r = irad(args + " -o " + out);
+    CommandResult r = runIrad(args + " -o " + out);
     EXPECT_EQ(r.exitCode, code) << args << "\n" << r.output;
     std::string line = r.exitCode == 2 ? r.output.substr(0, r.output.find('\n')) : lastLine(r.output);
     EXPECT_EQ(line.rfind("irad: ", 0), 0u) << r.output;
@@ -49,7 +37,7 @@ TEST(Cli, RenderWritesExrAndPng) {
     std::string exr = outputPath("cli_cornell.exr"), png = outputPath("cli_cornell.png");
     std::remove(exr.c_str());
     std::remove(png.c_str());
-    CommandResult r = irad(std::string("render ") + kSmall + " -o " + exr + " --png " + png);
+    CommandResult r = runIrad(std::string("render ") + kSmall + " -o " + exr + " --png " + png);
     ASSERT_EQ(r.exitCode, 0) << r.output;
     EXPECT_TRUE(fileExists(exr));
     EXPECT_TRUE(fileExists(png));
@@ -60,8 +48,8 @@ TEST(Cli, RenderWritesExrAndPng) {
 
 TEST(Cli, CompareOfAnImageWithItselfIsZero) {
     std::string exr = outputPath("cli_self.exr");
-    ASSERT_EQ(irad(std::string("render ") + kSmall + " -o " + exr).exitCode, 0);
-    CommandResult r = irad("compare " + exr + " " + exr);
+    ASSERT_EQ(runIrad(std::string("render ") + kSmall + " -o " + exr).exitCode, 0);
+    CommandResult r = runIrad("compare " + exr + " " + exr);
     ASSERT_EQ(r.exitCode, 0) << r.output;
     EXPECT_EQ(r.output.rfind("relRMSE 0\n", 0), 0u) << r.output;
     EXPECT_NE(r.output.find("relRMSE_lit 0"), std::string::npos);
@@ -70,7 +58,7 @@ TEST(Cli, CompareOfAnImageWithItselfIsZero) {
 
 TEST(Cli, EverySubcommandAnswersHelp) {
     for (const char* cmd : {"render --help", "reference --help", "compare --help", "--help"}) {
-        CommandResult r = irad(cmd);
+        CommandResult r = runIrad(cmd);
         EXPECT_EQ(r.exitCode, 0) << cmd;
         EXPECT_NE(r.output.find("usage: irad"), std::string::npos) << cmd;
     }
@@ -113,7 +101,7 @@ TEST(Cli, NoVulkanDevice) {
 }
 
 TEST(Cli, UnwritableOutputLeavesNothing) {
-    CommandResult r = irad(std::string("render ") + kSmall + " -o /nonexistent/dir/out.exr");
+    CommandResult r = runIrad(std::string("render ") + kSmall + " -o /nonexistent/dir/out.exr");
     EXPECT_EQ(r.exitCode, 1) << r.output;
     EXPECT_NE(lastLine(r.output).find("/nonexistent/dir/out.exr"), std::string::npos) << r.output;
 }

@@ -7,7 +7,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <sys/stat.h>
 
 #include "irad/image.h"
 #include "test_support.h"
@@ -15,29 +14,18 @@
 using irad::test::CommandResult;
 using irad::test::iradBinary;
 using irad::test::outputPath;
+using irad::test::runIrad;
+using irad::test::fileExists;
+using irad::test::lastLine;
 using irad::test::runCommand;
 
 namespace {
-
-bool fileExists(const std::string& path) {
-    struct stat st;
-    return stat(path.c_str(), &st) == 0;
-}
-
-CommandResult irad(const std::string& args) { return runCommand(iradBinary() + " " + args); }
-
-std::string lastLine(const std::string& text) {
-    std::string t = text;
-    while (!t.empty() && t.back() == '\n') t.pop_back();
-    size_t nl = t.rfind('\n');
-    return nl == std::string::npos ? t : t.substr(nl + 1);
-}
 
 // Renders the built-in box with `args` and reads the image back.
 irad::Image renderOk(const std::string& name, const std::string& args) {
     std::string exr = outputPath(name + ".exr");
     std::remove(exr.c_str());
-    CommandResult r = irad("render " + args + " -o " + exr);
+    CommandResult r = runIrad("render " + args + " -o " + exr);
     EXPECT_EQ(r.exitCode, 0) << args << "\n" << r.output;
     auto image = irad::readExr(exr);
     EXPECT_TRUE(image.ok()) << image.message();
@@ -57,7 +45,7 @@ bool finiteAndLit(const irad::Image& image) {
 void expectFailure(const std::string& args, std::initializer_list<const char*> fragments, int code) {
     std::string out = outputPath("cli_extreme_should_not_exist.exr");
     std::remove(out.c_str());
-    CommandResult r = irad(args + " -o " + out);
+    CommandResult r = runIrad(args + " -o " + out);
     EXPECT_EQ(r.exitCode, code) << args << "\n" << r.output;
     std::string line = code == 2 ? r.output.substr(0, r.output.find('\n')) : lastLine(r.output);
     EXPECT_EQ(line.rfind("irad: ", 0), 0u) << args << "\n" << r.output;

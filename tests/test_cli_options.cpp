@@ -14,13 +14,12 @@
 using irad::test::CommandResult;
 using irad::test::iradBinary;
 using irad::test::outputPath;
+using irad::test::runIrad;
 using irad::test::runCommand;
 
 namespace {
 
 const char* kTiny = "--width 24 --height 24 --paths 16 --shadow-res 16";
-
-CommandResult irad(const std::string& args) { return runCommand(iradBinary() + " " + args); }
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
@@ -28,7 +27,7 @@ bool contains(const std::string& text, const std::string& part) { return text.fi
 irad::Image renderWith(const std::string& options, const std::string& name, std::string* log = nullptr) {
     std::string out = outputPath(name);
     std::remove(out.c_str());
-    CommandResult r = irad("render " + options + " -o " + out);
+    CommandResult r = runIrad("render " + options + " -o " + out);
     EXPECT_EQ(r.exitCode, 0) << options << "\n" << r.output;
     if (log) *log = r.output;
     auto image = irad::readExr(out);
@@ -49,16 +48,16 @@ bool sameRgba(const irad::Image& a, const irad::Image& b) {
 TEST(CliOptions, BadChoicesAreUsageErrorsNamingTheValue) {
     for (const char* bad : {"--brdf phong", "--clamp-kind area", "--vpl-placement camera", "--compensate -1",
                             "--compensate many"}) {
-        CommandResult r = irad(std::string("render ") + bad + " -o " + outputPath("cli_options_bad.exr"));
+        CommandResult r = runIrad(std::string("render ") + bad + " -o " + outputPath("cli_options_bad.exr"));
         EXPECT_EQ(r.exitCode, 2) << bad << "\n" << r.output;
         std::string value = std::string(bad).substr(std::string(bad).find(' ') + 1);
         EXPECT_TRUE(contains(r.output.substr(0, r.output.find('\n')), value)) << bad << "\n" << r.output;
     }
-    CommandResult r = irad("reference --brdf shiny -o " + outputPath("cli_options_bad.exr"));
+    CommandResult r = runIrad("reference --brdf shiny -o " + outputPath("cli_options_bad.exr"));
     EXPECT_EQ(r.exitCode, 2) << r.output;
     // The bench rows --target-error chooses from were measured with the defaults of these.
     for (const char* option : {"--clamp-kind distance", "--brdf gltf", "--vpl-placement view", "--compensate 4"}) {
-        CommandResult t = irad(std::string("render --target-error 0.1 ") + option + " -o " +
+        CommandResult t = runIrad(std::string("render --target-error 0.1 ") + option + " -o " +
                                outputPath("cli_options_bad.exr"));
         EXPECT_EQ(t.exitCode, 2) << option << "\n" << t.output;
         std::string name = std::string(option).substr(0, std::string(option).find(' '));

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <string>
 
+#include "glossy_cornell_box.h"
 #include "irad/compare.h"
 #include "irad/reference.h"
 #include "irad/renderer.h"
@@ -16,6 +17,8 @@
 
 namespace irad {
 namespace {
+
+using test::glossyCornellBox;
 
 bool logHas(const RenderStats& stats, const std::string& text) {
     for (const std::string& line : stats.log.lines)
@@ -29,29 +32,6 @@ RenderSettings small(uint32_t size, uint32_t paths) {
     s.paths = paths;
     s.shadowResolution = 64;
     return s;
-}
-
-// The Cornell box with glossy white walls (a dielectric of roughness 0.4) and rough metal
-// blocks (copper-coloured, roughness 0.3). The blocks' triangles are the white primitive's
-// after its first 3 quads (floor, ceiling, back wall).
-Scene glossyCornellBox() {
-    Scene scene = cornellBox();
-    scene.source = "glossy Cornell box";
-    Material& white = scene.materials[0];
-    white.roughness = 0.4f;
-    Material metal;
-    metal.name = "copper";
-    metal.baseColor = {0.95f, 0.64f, 0.54f};
-    metal.metallic = 1.0f;
-    metal.roughness = 0.3f;
-    scene.materials.push_back(metal);
-    Primitive& walls = scene.meshes[0].primitives[0];
-    Primitive blocks = walls;
-    blocks.material = int(scene.materials.size()) - 1;
-    blocks.indices.assign(walls.indices.begin() + 18, walls.indices.end());
-    walls.indices.resize(18);
-    scene.meshes[0].primitives.push_back(blocks);
-    return scene;
 }
 
 TEST(Specular, ADiffuseSceneBuildsNoSpecularPipeline) {

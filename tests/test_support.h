@@ -15,5 +15,11 @@ struct CommandResult {
 };
 // Runs a shell command line, capturing its output.
 CommandResult runCommand(const std::string& commandLine);
+// Runs build/bin/irad with these arguments.
+CommandResult runIrad(const std::string& args);
+
+bool fileExists(const std::string& path);
+// The last line of a command's output, without its newline.
+std::string lastLine(const std::string& text);
 
 }  // namespace irad::test
