@@ -7,19 +7,10 @@
 #include <thread>
 
 #include "sampling/point_set.h"
+#include "walk/walk_step.h"
 
 namespace irad {
 namespace {
-
-constexpr float kInvPi = 0.318309886183790671538f;
-
-bool hasEnergy(glm::vec3 c) { return std::max({c.x, c.y, c.z}) > 0.0f; }
-
-// As in quasi_random_walk.cpp: a direction below the surface is mirrored about it.
-glm::vec3 aboveSurface(glm::vec3 direction, glm::vec3 geometricNormal) {
-    float d = glm::dot(direction, geometricNormal);
-    return d > 0 ? direction : glm::normalize(direction - 2.0f * d * geometricNormal + 1e-4f * geometricNormal);
-}
 
 // Slots (level, path) filled by the threads, compacted in order: thread-count independent.
 struct Slots {
@@ -45,11 +36,8 @@ uint64_t tracePath(uint64_t i, const FixedWalkSettings& s, const SceneGeometry& 
     PathStart start = lights.samplePath(points.sample(x, 0), points.sample(x, 1), points.sample(x, 2),
                                         points.sample(x, 3));
     if (!start.valid) return 0;
-    glm::vec3 direction = start.direction;
-    if (start.normal != glm::vec3(0)) direction = aboveSurface(direction, start.normal);
-    glm::vec3 origin = start.normal == glm::vec3(0)
-                           ? start.position
-                           : offsetRayOrigin(start.position, start.normal, direction, geometry.radius());
+    const WalkRay first = firstRay(start, geometry.radius());
+    glm::vec3 origin = first.origin, direction = first.direction;
     glm::vec3 beta = start.throughput;
     uint64_t traced = 0;
     for (int j = 1; j <= s.maxLevel; ++j) {

@@ -6,18 +6,10 @@
 #include <thread>
 
 #include "sampling/point_set.h"
+#include "walk/walk_step.h"
 
 namespace irad {
 namespace {
-
-constexpr float kInvPi = 0.318309886183790671538f;
-
-bool hasEnergy(glm::vec3 c) { return std::max({c.x, c.y, c.z}) > 0.0f; }
-
-glm::vec3 aboveSurface(glm::vec3 direction, glm::vec3 geometricNormal) {
-    float d = glm::dot(direction, geometricNormal);
-    return d > 0 ? direction : glm::normalize(direction - 2.0f * d * geometricNormal + 1e-4f * geometricNormal);
-}
 
 // One VPL slot per (level, path), in the result's own VPL vector after the punctual lights:
 // slots are filled independently by the threads and compacted in order afterwards, so the
@@ -77,14 +69,8 @@ uint64_t tracePath(uint64_t i, const SceneGeometry& geometry, const RayScene& ra
     PathStart start = lights.samplePath(points.sample(i, 0), points.sample(i, 1), points.sample(i, 2),
                                         points.sample(i, 3));
     if (!start.valid) return 0;
-    glm::vec3 direction = start.direction;
-    // Point 0 of every sequence is (0, 0), which the concentric map sends to the rim of the
-    // disk: a direction tangent to the emitter, whose rounded cosine may be negative; the ray
-    // would then be offset to the back of the emitter and leave a closed enclosure.
-    if (start.normal != glm::vec3(0)) direction = aboveSurface(direction, start.normal);
-    glm::vec3 origin = start.normal == glm::vec3(0)
-                           ? start.position
-                           : offsetRayOrigin(start.position, start.normal, direction, geometry.radius());
+    const WalkRay first = firstRay(start, geometry.radius());
+    glm::vec3 origin = first.origin, direction = first.direction;
     glm::vec3 beta = start.throughput;
     uint64_t traced = 0;
     for (size_t j = 1; j < nj.size() && i < nj[j]; ++j) {
@@ -112,9 +98,6 @@ uint64_t tracePath(uint64_t i, const SceneGeometry& geometry, const RayScene& ra
         beta *= rho;
         direction = cosineDirection(sp.shadingNormal, points.sample(i, uint32_t(2 * j + 2)),
                                     points.sample(i, uint32_t(2 * j + 3)));
-        // Around an interpolated normal a direction can point under the true surface; mirroring
-        // it about the surface keeps its energy, where ending the path would lose ~1 % a bounce
-        // on a tessellated sphere (the furnace test measures this).
         direction = aboveSurface(direction, sp.geometricNormal);
         origin = offsetRayOrigin(sp.position, sp.geometricNormal, direction, geometry.radius());
     }
