@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "irad/scene.h"
+#include "malformed_gltf.h"
 #include "test_support.h"
 
 namespace irad {
@@ -231,36 +232,12 @@ TEST(GltfValid, SparseAccessorsSubstituteElements) {
 // ---------------------------------------------------------------------------------------------
 // Malformed inputs: the loader refuses what it can see in the file, validateScene the rest.
 
-enum class FailsIn { Load, Validate };
-
-struct MalformedCase {
-    const char* file;
-    FailsIn stage;
-    const char* phrase;  // the message must contain it
-};
-
-std::ostream& operator<<(std::ostream& out, const MalformedCase& c) { return out << c.file; }
+using test::FailsIn;
+using test::MalformedCase;
 
 class GltfMalformed : public ::testing::TestWithParam<MalformedCase> {};
 
-TEST_P(GltfMalformed, FailsWithAMessageNamingFileAndDefect) {
-    const MalformedCase& c = GetParam();
-    const std::string path = corpus(std::string("malformed/") + c.file);
-    auto scene = loadGltf(path);
-    std::string message;
-    if (c.stage == FailsIn::Load) {
-        ASSERT_FALSE(scene.ok()) << "loaded without complaint";
-        message = scene.message();
-    } else {
-        ASSERT_TRUE(scene.ok()) << "expected the loader to accept it, got: " << scene.message();
-        Status valid = validateScene(*scene);
-        ASSERT_FALSE(valid.ok()) << "validated without complaint";
-        message = valid.message();
-    }
-    EXPECT_EQ(message.rfind(path + ": ", 0), 0u) << message;
-    EXPECT_NE(message.find(c.phrase), std::string::npos) << message;
-    EXPECT_EQ(message.find('\n'), std::string::npos) << "not one line: " << message;
-}
+TEST_P(GltfMalformed, FailsWithAMessageNamingFileAndDefect) { test::expectMalformed(GetParam()); }
 
 const MalformedCase kMalformed[] = {
     {"does_not_exist.gltf", FailsIn::Load, "no such file"},
@@ -305,14 +282,7 @@ const MalformedCase kMalformed[] = {
     {"zero_area_emitter.gltf", FailsIn::Validate, "every emissive surface has zero area"},
 };
 
-std::string testName(const ::testing::TestParamInfo<MalformedCase>& info) {
-    std::string name = info.param.file;
-    for (char& c : name)
-        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-    return name;
-}
-
-INSTANTIATE_TEST_SUITE_P(Corpus, GltfMalformed, ::testing::ValuesIn(kMalformed), testName);
+INSTANTIATE_TEST_SUITE_P(Corpus, GltfMalformed, ::testing::ValuesIn(kMalformed), test::malformedTestName);
 
 // ---------------------------------------------------------------------------------------------
 // Robustness: every prefix of a valid GLB, and the GLB with each byte replaced, loads or fails

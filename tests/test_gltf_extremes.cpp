@@ -5,48 +5,23 @@
 // their message; its first ~2 h (5e5 executions) found none.
 #include <gtest/gtest.h>
 
-#include <cctype>
 #include <string>
 
 #include "irad/scene.h"
-#include "test_support.h"
+#include "malformed_gltf.h"
 
 using namespace irad;
 
 namespace {
 
-enum class FailsIn { Load, Validate };
+using test::FailsIn;
+using test::MalformedCase;
 
-struct Case {
-    const char* file;
-    FailsIn stage;
-    const char* phrase;
-};
+class GltfExtreme : public ::testing::TestWithParam<MalformedCase> {};
 
-std::ostream& operator<<(std::ostream& out, const Case& c) { return out << c.file; }
+TEST_P(GltfExtreme, FailsWithAMessageNamingFileAndDefect) { test::expectMalformed(GetParam()); }
 
-class GltfExtreme : public ::testing::TestWithParam<Case> {};
-
-TEST_P(GltfExtreme, FailsWithAMessageNamingFileAndDefect) {
-    const Case& c = GetParam();
-    const std::string path = test::dataPath(std::string("gltf/malformed/") + c.file);
-    auto scene = loadGltf(path);
-    std::string message;
-    if (c.stage == FailsIn::Load) {
-        ASSERT_FALSE(scene.ok()) << "loaded without complaint";
-        message = scene.message();
-    } else {
-        ASSERT_TRUE(scene.ok()) << "expected the loader to accept it, got: " << scene.message();
-        Status valid = validateScene(*scene);
-        ASSERT_FALSE(valid.ok()) << "validated without complaint";
-        message = valid.message();
-    }
-    EXPECT_EQ(message.rfind(path + ": ", 0), 0u) << message;
-    EXPECT_NE(message.find(c.phrase), std::string::npos) << message;
-    EXPECT_EQ(message.find('\n'), std::string::npos) << "not one line: " << message;
-}
-
-const Case kCases[] = {
+const MalformedCase kCases[] = {
     {"inf_normal.gltf", FailsIn::Validate, "mesh 'floor' primitive 0 vertex 1 has a non-finite normal"},
     {"nan_texcoord.gltf", FailsIn::Validate, "mesh 'floor' primitive 0 vertex 1 has a non-finite texture coordinate"},
     {"huge_scale.gltf", FailsIn::Validate, "instance 0 ('floor') has a non-finite transform"},
@@ -54,13 +29,6 @@ const Case kCases[] = {
     {"huge_intensity.gltf", FailsIn::Validate, "light 0 has a non-finite value"},
 };
 
-std::string testName(const ::testing::TestParamInfo<Case>& info) {
-    std::string name = info.param.file;
-    for (char& ch : name)
-        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-    return name;
-}
-
-INSTANTIATE_TEST_SUITE_P(Corpus, GltfExtreme, ::testing::ValuesIn(kCases), testName);
+INSTANTIATE_TEST_SUITE_P(Corpus, GltfExtreme, ::testing::ValuesIn(kCases), test::malformedTestName);
 
 }  // namespace
