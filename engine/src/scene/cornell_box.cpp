@@ -8,13 +8,10 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "irad/scene.h"
+#include "scene/scene_building.h"
 
 namespace irad {
 namespace {
-
-using Quad = std::array<glm::vec3, 4>;
-
-Vec3 vec(glm::vec3 v) { return {v.x, v.y, v.z}; }
 
 // Appends a quad to the primitive, wound counter-clockwise as seen from the side `facing`
 // points to, so its front face is the one the box shows.
@@ -23,12 +20,8 @@ void addQuad(Primitive& prim, Quad q, glm::vec3 facing) {
     glm::vec3 n = glm::cross(q[1] - q[0], q[2] - q[0]);
     if (glm::dot(n, facing) < 0) std::swap(q[1], q[3]);
     n = glm::normalize(glm::cross(q[1] - q[0], q[2] - q[0]));
-    uint32_t base = uint32_t(prim.positions.size());
-    for (const glm::vec3& p : q) {
-        prim.positions.push_back(vec(p * mm));
-        prim.normals.push_back(vec(n));
-    }
-    for (uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) prim.indices.push_back(base + i);
+    for (glm::vec3& p : q) p *= mm;
+    appendQuad(prim, q, n);
 }
 
 // A block's faces point away from its centre.
@@ -40,21 +33,15 @@ void addBlock(Primitive& prim, const std::array<Quad, 5>& faces) {
     for (const Quad& q : faces) addQuad(prim, q, (q[0] + q[1] + q[2] + q[3]) * 0.25f - centre);
 }
 
-Material diffuse(const char* name, glm::vec3 rho) {
-    Material m;
-    m.name = name;
-    m.baseColor = vec(rho);
-    m.metallic = 0.0f;
-    return m;
-}
-
 }  // namespace
 
 Scene cornellBox() {
     Scene scene;
     scene.source = "built-in Cornell box";
-    scene.materials = {diffuse("white", {0.725f, 0.71f, 0.68f}), diffuse("red", {0.63f, 0.065f, 0.05f}),
-                       diffuse("green", {0.14f, 0.45f, 0.091f}), diffuse("light", {0.78f, 0.78f, 0.78f})};
+    scene.materials = {diffuseMaterial("white", {0.725f, 0.71f, 0.68f}),
+                       diffuseMaterial("red", {0.63f, 0.065f, 0.05f}),
+                       diffuseMaterial("green", {0.14f, 0.45f, 0.091f}),
+                       diffuseMaterial("light", {0.78f, 0.78f, 0.78f})};
     scene.materials[3].emissive = {17.0f, 12.0f, 4.0f};
     enum { White, Red, Green, LightMat };
 

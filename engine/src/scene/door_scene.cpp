@@ -15,13 +15,10 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "irad/scene.h"
+#include "scene/scene_building.h"
 
 namespace irad {
 namespace {
-
-using Quad = std::array<glm::vec3, 4>;
-
-Vec3 vec(glm::vec3 v) { return {v.x, v.y, v.z}; }
 
 // An axis-aligned rectangle on the plane `axis` = `at`, spanning [lo, hi] in the two other
 // axes (in x, y, z order), wound counter-clockwise as seen from the side `facing` points to.
@@ -39,20 +36,7 @@ void addRect(Primitive& prim, int axis, float at, glm::vec2 lo, glm::vec2 hi, fl
     glm::vec3 n(0);
     n[axis] = facing;
     if (glm::dot(glm::cross(q[1] - q[0], q[2] - q[0]), n) < 0) std::swap(q[1], q[3]);
-    uint32_t base = uint32_t(prim.positions.size());
-    for (const glm::vec3& p : q) {
-        prim.positions.push_back(vec(p));
-        prim.normals.push_back(vec(n));
-    }
-    for (uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) prim.indices.push_back(base + i);
-}
-
-Material diffuse(const char* name, glm::vec3 rho) {
-    Material m;
-    m.name = name;
-    m.baseColor = vec(rho);
-    m.metallic = 0.0f;
-    return m;
+    appendQuad(prim, q, n);
 }
 
 }  // namespace
@@ -60,8 +44,10 @@ Material diffuse(const char* name, glm::vec3 rho) {
 Scene doorScene() {
     Scene scene;
     scene.source = "built-in door scene";
-    scene.materials = {diffuse("wall", {0.75f, 0.73f, 0.70f}), diffuse("floor", {0.55f, 0.45f, 0.35f}),
-                       diffuse("divider", {0.70f, 0.72f, 0.75f}), diffuse("light", {0.78f, 0.78f, 0.78f})};
+    scene.materials = {diffuseMaterial("wall", {0.75f, 0.73f, 0.70f}),
+                       diffuseMaterial("floor", {0.55f, 0.45f, 0.35f}),
+                       diffuseMaterial("divider", {0.70f, 0.72f, 0.75f}),
+                       diffuseMaterial("light", {0.78f, 0.78f, 0.78f})};
     scene.materials[3].emissive = {40.0f, 36.0f, 30.0f};
     enum { Wall, Floor, Divider, LightMat };
     constexpr int X = 0, Y = 1, Z = 2;
