@@ -117,6 +117,38 @@ TEST(RadicalInverse, AlwaysBelowOne) {
     }
 }
 
+// The incremental range is RadicalInverse bit for bit: runs that start at 0, across every
+// carry into a new digit (b^k - 1 -> b^k), from large indices, and into the early-stop region
+// of the reversal (b^(k-1) > limit), in small, fixed and table bases.
+TEST(RadicalInverse, RangeEqualsSingleCallsBitForBit) {
+    const uint64_t max = std::numeric_limits<uint64_t>::max();
+    for (uint32_t baseIndex : {0u, 1u, 2u, 5u, 63u, 64u, 200u, 1023u}) {
+        const uint64_t base = Prime(baseIndex);
+        std::vector<uint64_t> starts = {0, 1, base - 2, base * base - 3, 123456789, (uint64_t(1) << 53) - 7,
+                                        max - 300};
+        for (uint64_t p = base; p <= max / base; p *= base) starts.push_back(p - 2);  // b^k - 2
+        for (uint64_t start : starts) {
+            const uint64_t count = std::min<uint64_t>(257, max - start);
+            std::vector<double> range(count);
+            RadicalInverseRange(baseIndex, start, count, range.data());
+            for (uint64_t n = 0; n < count; ++n)
+                ASSERT_EQ(range[n], RadicalInverse(baseIndex, start + n))
+                    << "base " << base << ", index " << start + n << " (run from " << start << ")";
+        }
+    }
+}
+
+TEST(Samplers, SampleRangeEqualsSample) {
+    for (SamplerKind kind : {SamplerKind::Halton, SamplerKind::Hammersley, SamplerKind::Scrambled, SamplerKind::Random}) {
+        std::unique_ptr<PointSet> points = makePointSet(kind, 1000, 7);
+        for (uint32_t dim : {0u, 1u, 7u, kPrimeTableSize + 3}) {
+            std::vector<double> range(300);
+            points->sampleRange(700, range.size(), dim, range.data());
+            for (uint64_t n = 0; n < range.size(); ++n) ASSERT_EQ(range[n], points->sample(700 + n, dim));
+        }
+    }
+}
+
 TEST(Prime, TableStartAndEnd) {
     const uint32_t first[] = {2, 3, 5, 7, 11, 13, 17, 19, 23, 29};
     for (uint32_t i = 0; i < 10; ++i) EXPECT_EQ(Prime(i), first[i]);

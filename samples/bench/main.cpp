@@ -262,7 +262,9 @@ void iradRayScene(benchmark::State& st, uint64_t tris, unsigned threads) {
     t.publish(st);
 }
 
-void iradWalk(benchmark::State& st, uint64_t tris, unsigned threads, uint64_t paths) {
+// `rounds` walks of `paths` paths an iteration: 2^17 paths make a VPL list of ~14 MB, which
+// the walk writes through memory; the 4096 paths of a typical render keep it in cache.
+void iradWalk(benchmark::State& st, uint64_t tris, unsigned threads, uint64_t paths, int rounds = 1) {
     SceneData& d = sceneData(tris);
     prepareRays(d);
     LightSampler lights(*d.geometry);
@@ -275,16 +277,19 @@ void iradWalk(benchmark::State& st, uint64_t tris, unsigned threads, uint64_t pa
     for (auto _ : st) {
         auto t0 = Clock::now();
         double c0 = processCpuSeconds();
-        WalkResult w = quasiRandomWalk(*d.geometry, *d.rayScene, lights, ws);
+        rays = 0;
+        for (int r = 0; r < rounds; ++r) {
+            WalkResult w = quasiRandomWalk(*d.geometry, *d.rayScene, lights, ws);
+            rays += w.raysTraced;
+            vpls = w.vpls.size();
+        }
         double c = processCpuSeconds() - c0;
         double s = since(t0);
         st.SetIterationTime(s);
-        rays = w.raysTraced;
-        vpls = w.vpls.size();
-        t.add({{"Mrays/s", 1e-6 * double(w.raysTraced) / s}, {"Mrays/cpu_s", 1e-6 * double(w.raysTraced) / c}});
+        t.add({{"Mrays/s", 1e-6 * double(rays) / s}, {"Mrays/cpu_s", 1e-6 * double(rays) / c}});
     }
     t.publish(st);
-    st.counters["rays"] = double(rays);
+    st.counters["rays"] = double(rays) / rounds;
     st.counters["vpls"] = double(vpls);
 }
 
@@ -413,6 +418,9 @@ void registerAll() {
             3);
         gpu(RegisterBenchmark(("irad/walk/cornell" + t).c_str(),
                               [threads](benchmark::State& st) { iradWalk(st, 0, threads, 1u << 17); }),
+            3);
+        gpu(RegisterBenchmark(("irad/walk/cornell/paths:4096" + t).c_str(),
+                              [threads](benchmark::State& st) { iradWalk(st, 0, threads, 4096, 32); }),
             3);
     }
     // irad's per-VPL cost against the VPL count.
@@ -545,17 +553,20 @@ void printSummary(const std::string& loadStart, const std::string& device) {
     }
 
     o << "\nWalk rays (Cornell box, single incoherent rays; Mrays per second of wall time and per CPU second)\n";
-    o << "| threads | Embree wall | Embree cpu | irad RayScene wall | RayScene cpu | irad walk wall | walk cpu | "
-         "walk / Embree (wall) | walk / Embree (cpu) |\n";
-    o << "|---|---|---|---|---|---|---|---|---|\n";
-    for (int t : {1, 2}) {
-        std::string s = "/threads:" + std::to_string(t);
-        std::string e = "floor/embree/cornell" + s, r = "irad/rayscene/cornell" + s, w = "irad/walk/cornell" + s;
-        o << "| " << t << " | " << fmt(get(e, "Mrays/s")) << " | " << fmt(get(e, "Mrays/cpu_s")) << " | "
-          << fmt(get(r, "Mrays/s")) << " | " << fmt(get(r, "Mrays/cpu_s")) << " | " << fmt(get(w, "Mrays/s")) << " | "
-          << fmt(get(w, "Mrays/cpu_s")) << " | " << ratio(get(w, "Mrays/s"), get(e, "Mrays/s")) << " | "
-          << ratio(get(w, "Mrays/cpu_s"), get(e, "Mrays/cpu_s")) << " |\n";
-    }
+    o << "| threads | walk paths | Embree wall | Embree cpu | irad RayScene wall | RayScene cpu | irad walk wall | "
+         "walk cpu | walk / Embree (wall) | walk / Embree (cpu) |\n";
+    o << "|---|---|---|---|---|---|---|---|---|---|\n";
+    for (int t : {1, 2})
+        for (const char* paths : {"", "/paths:4096"}) {
+            std::string s = "/threads:" + std::to_string(t);
+            std::string e = "floor/embree/cornell" + s, r = "irad/rayscene/cornell" + s,
+                        w = "irad/walk/cornell" + std::string(paths) + s;
+            o << "| " << t << " | " << (*paths ? "4096 (x32)" : "131072") << " | " << fmt(get(e, "Mrays/s")) << " | "
+              << fmt(get(e, "Mrays/cpu_s")) << " | " << fmt(get(r, "Mrays/s")) << " | " << fmt(get(r, "Mrays/cpu_s"))
+              << " | " << fmt(get(w, "Mrays/s")) << " | " << fmt(get(w, "Mrays/cpu_s")) << " | "
+              << ratio(get(w, "Mrays/s"), get(e, "Mrays/s")) << " | " << ratio(get(w, "Mrays/cpu_s"), get(e, "Mrays/cpu_s"))
+              << " |\n";
+        }
 
     o << "\nShadow variants (Cornell, 32 cubes a pass, us per cube; the ratio is cpu against the 5-face per-cube floor)\n";
     o << "| variant | cpu | wall | ts | / floor (cpu) |\n|---|---|---|---|---|\n";

@@ -121,6 +121,10 @@ public:
     double sample(uint64_t i, uint32_t dim) const override {
         return dim < kPrimeTableSize ? RadicalInverse(dim, i) : hashedUniform(0, i, dim);
     }
+    void sampleRange(uint64_t begin, uint64_t count, uint32_t dim, double* out) const override {
+        if (dim < kPrimeTableSize) return RadicalInverseRange(dim, begin, count, out);
+        PointSet::sampleRange(begin, count, dim, out);
+    }
 };
 
 // The Hammersley set (i/N, Phi_2(i)) is better stratified than any N-point Halton prefix but
@@ -132,6 +136,7 @@ public:
     std::array<double, 2> directLightSample(uint64_t i) const override {
         return {double(i) / double(count_), RadicalInverse(0, i)};
     }
+    bool directLightIsPathStart() const override { return false; }
 
 private:
     uint64_t count_;

@@ -20,6 +20,9 @@ uint32_t Prime(uint32_t i);
 
 // Phi_b(a): the digits of a in base Prime(baseIndex) mirrored about the radix point.
 double RadicalInverse(uint32_t baseIndex, uint64_t a);
+// RadicalInverse(baseIndex, a) for a = begin, ..., begin + count - 1 into out, bit for bit,
+// at a fraction of the cost (the digits are counted up rather than converted each time).
+void RadicalInverseRange(uint32_t baseIndex, uint64_t begin, uint64_t count, double* out);
 
 class PointSet {
 public:
@@ -27,11 +30,19 @@ public:
     // Coordinate dim of point i, in [0, 1). Dimensions past kPrimeTableSize fall back to a
     // hashed PCG32 stream (documented in the implementation).
     virtual double sample(uint64_t i, uint32_t dim) const = 0;
+    // sample(i, dim) for i = begin, ..., begin + count - 1 into out, the same values; the walk
+    // takes its points a run of paths at a time, which Halton serves incrementally.
+    virtual void sampleRange(uint64_t begin, uint64_t count, uint32_t dim, double* out) const {
+        for (uint64_t n = 0; n < count; ++n) out[n] = sample(begin + n, dim);
+    }
     // The light position of level-0 (direct light) sample i: dims (0,1) for every sampler
     // except Hammersley, which uses its point set (i/N, Phi_2(i)) here (SPEC §2).
     virtual std::array<double, 2> directLightSample(uint64_t i) const {
         return {sample(i, 0), sample(i, 1)};
     }
+    // Whether directLightSample(i) is dims (0,1) of point i, which also start path i: the walk
+    // then places the level-0 VPL and the path's first point with one light sample.
+    virtual bool directLightIsPathStart() const { return true; }
 };
 
 // count: N, the number of paths (Hammersley's i/N needs it). seed: scrambled and random only.

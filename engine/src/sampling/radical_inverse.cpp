@@ -110,4 +110,54 @@ double RadicalInverse(uint32_t baseIndex, uint64_t a) {
     return reversedDigits(a, uint64_t(Prime(baseIndex)));
 }
 
+// Counting a up by one changes its last digit, and carries into the next only once in b
+// steps, so the reversed digits are kept and updated in place: about b/(b-1) digits a step,
+// where converting each index takes all log_b(a) of them. The values are RadicalInverse's bit
+// for bit: the same integer of reversed digits scaled by the same product of rounded 1/b
+// factors. That holds while every digit enters the reversal, i.e. while b^(k-1) <= limit for
+// k digits (reversedDigits' early stop); larger indices (past ~3^39) take RadicalInverse.
+void RadicalInverseRange(uint32_t baseIndex, uint64_t begin, uint64_t count, double* out) {
+    if (baseIndex == 0) {
+        for (uint64_t n = 0; n < count; ++n) out[n] = radicalInverseBase2(begin + n);
+        return;
+    }
+    const uint64_t base = baseIndex < kFixedBases ? kFirstPrimes[baseIndex] : Prime(baseIndex);
+    const uint64_t limit = std::numeric_limits<uint64_t>::max() / base - base;
+    std::array<uint64_t, 65> power{};     // power[e] = base^e, e <= safeDigits
+    std::array<double, 65> invPower{};    // the products RadicalInverse forms, in its order
+    power[0] = 1;
+    invPower[0] = 1.0;
+    const double invBase = 1.0 / double(base);
+    int safeDigits = 1;  // most digits an index may have here: base^(safeDigits - 1) <= limit
+    while (power[safeDigits - 1] <= limit / base) {
+        power[safeDigits] = power[safeDigits - 1] * base;
+        ++safeDigits;
+    }
+    power[safeDigits] = power[safeDigits - 1] * base;  // <= base * limit < 2^64
+    for (int e = 1; e <= safeDigits; ++e) invPower[e] = invPower[e - 1] * invBase;
+
+    std::array<uint64_t, 65> digit{};  // digit[m]: the base^m digit of a
+    int digits = 0;
+    uint64_t reversed = 0;
+    for (uint64_t a = begin; a != 0 && digits <= safeDigits; a /= base) digit[digits++] = a % base;
+    for (int m = 0; m < digits; ++m) reversed = reversed * base + digit[m];
+    for (uint64_t n = 0; n < count; ++n) {
+        if (digits > safeDigits) {
+            for (; n < count; ++n) out[n] = RadicalInverse(baseIndex, begin + n);
+            return;
+        }
+        out[n] = std::min(double(reversed) * invPower[digits], kOneMinusEpsilon);
+        int m = 0;
+        while (m < digits && digit[m] == base - 1) digit[m++] = 0;
+        if (m == digits) {  // a + 1 = base^digits: one digit more, the reversal is 1
+            digit[digits++] = 1;
+            reversed = 1;
+        } else {  // digits 0..m-1 went from base-1 to 0 and digit m up by one
+            reversed -= power[digits] - power[digits - m];
+            reversed += power[digits - 1 - m];
+            ++digit[m];
+        }
+    }
+}
+
 }  // namespace irad

@@ -44,12 +44,7 @@ uint64_t tracePath(uint64_t i, const FixedWalkSettings& s, const SceneGeometry& 
         RayHit hit = rays.intersect(origin, direction);
         ++traced;
         if (!hit.hit) break;
-        insetHitOffEdges(geometry, hit);
-        SurfacePoint sp = geometry.surfacePoint(hit.instance, hit.primitive, hit.triangle, hit.u, hit.v);
-        if (glm::dot(sp.geometricNormal, direction) > 0) {
-            sp.geometricNormal = -sp.geometricNormal;
-            sp.shadingNormal = -sp.shadingNormal;
-        }
+        const SurfacePoint sp = walkHitPoint(geometry, hit, direction);
         glm::vec3 rho = geometry.albedo(sp.material, sp.uv);
         if (!hasEnergy(rho)) break;
         Vpl vpl;

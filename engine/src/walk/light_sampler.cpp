@@ -10,6 +10,20 @@ constexpr double kPi = 3.14159265358979323846;
 
 double channelMean(glm::vec3 c) { return (double(c.x) + c.y + c.z) / 3.0; }
 
+struct SinCos {
+    float sin, cos;
+};
+// sin x and cos x for |x| <= pi/4 from their Taylor polynomials to x^9 and x^10: the
+// truncation errors, below (pi/4)^11/11! = 1.8e-9 and (pi/4)^12/12! = 1.1e-10, are far under
+// float's 6e-8, so this is as exact as std::sin and std::cos in float, without the calls
+// (double sincos was a tenth of the walk's time).
+SinCos sinCosQuarterPi(float x) {
+    float x2 = x * x;
+    float s = x * (1.0f + x2 * (-1.0f / 6 + x2 * (1.0f / 120 + x2 * (-1.0f / 5040 + x2 * (1.0f / 362880)))));
+    float c = 1.0f + x2 * (-0.5f + x2 * (1.0f / 24 + x2 * (-1.0f / 720 + x2 * (1.0f / 40320 + x2 * (-1.0f / 3628800)))));
+    return {s, c};
+}
+
 glm::vec3 uniformSphere(double u0, double u1) {
     double z = 1.0 - 2.0 * u0;
     double r = std::sqrt(std::max(0.0, 1.0 - z * z));
@@ -68,13 +82,18 @@ double spotSolidAngle(float cosInner, float cosOuter) {
 }  // namespace
 
 double edgeMargin(glm::vec3 p0, glm::vec3 p1, glm::vec3 p2, float sceneRadius) {
-    // The smallest height is 2 A / (longest edge); margin m keeps m * height from each edge.
     glm::dvec3 a(p0), b(p1), c(p2);
     double twiceArea = glm::length(glm::cross(b - a, c - a));
     double longest = std::max({glm::length(b - a), glm::length(c - b), glm::length(a - c)});
-    double wanted = kEdgeDistance * double(sceneRadius) * longest;
-    if (!(twiceArea > 0) || !(wanted < kMaxEdgeInset * twiceArea)) return kMaxEdgeInset;
-    return std::max(kEdgeInset, wanted / twiceArea);
+    return edgeMargin(float(twiceArea), float(longest), sceneRadius);
+}
+
+float edgeMargin(float twiceArea, float longestEdge, float sceneRadius) {
+    // The smallest height is 2 A / (longest edge); margin m keeps m * height from each edge.
+    // Float is ample: the margin is at least 1e-5.
+    float wanted = float(kEdgeDistance) * sceneRadius * longestEdge;
+    if (!(twiceArea > 0) || !(wanted < float(kMaxEdgeInset) * twiceArea)) return float(kMaxEdgeInset);
+    return std::max(float(kEdgeInset), wanted / twiceArea);
 }
 
 float spotFalloff(float cosAngle, float cosInner, float cosOuter) {
@@ -93,23 +112,18 @@ void orthonormalBasis(glm::vec3 n, glm::vec3& t, glm::vec3& b) {
 
 glm::vec3 cosineDirection(glm::vec3 n, double u0, double u1) {
     // Concentric map of Shirley and Chiu: area-preserving and low-distortion, so stratified
-    // points stay stratified on the disk.
-    double a = 2.0 * u0 - 1.0, b = 2.0 * u1 - 1.0;
-    double r = 0, phi = 0;
-    if (a != 0 || b != 0) {
-        if (std::abs(a) > std::abs(b)) {
-            r = a;
-            phi = (kPi / 4) * (b / a);
-        } else {
-            r = b;
-            phi = kPi / 2 - (kPi / 4) * (a / b);
-        }
-    }
-    double x = r * std::cos(phi), y = r * std::sin(phi);
-    double z = std::sqrt(std::max(0.0, 1.0 - x * x - y * y));
+    // points stay stratified on the disk. Its angle is pi/4 t (|a| > |b|) or pi/2 - pi/4 t with
+    // t in [-1, 1], so only the sine and cosine of [-pi/4, pi/4] are needed. Both cases are
+    // computed as one, by selects: the branch on random points mispredicted half the time.
+    float a = float(2.0 * u0 - 1.0), b = float(2.0 * u1 - 1.0);
+    const bool wide = std::abs(a) > std::abs(b);
+    const float r = wide ? a : b, q = wide ? b : a;
+    const SinCos sc = sinCosQuarterPi(r != 0 ? float(kPi / 4) * (q / r) : 0.0f);
+    const float x = r * (wide ? sc.cos : sc.sin), y = r * (wide ? sc.sin : sc.cos);  // cos(pi/2 - t) = sin t
+    float z = std::sqrt(std::max(0.0f, 1.0f - x * x - y * y));
     glm::vec3 t, bt;
     orthonormalBasis(n, t, bt);
-    return glm::normalize(float(x) * t + float(y) * bt + float(z) * n);
+    return glm::normalize(x * t + y * bt + z * n);
 }
 
 LightSampler::LightSampler(const SceneGeometry& geometry) : geometry_(&geometry) {
@@ -153,11 +167,20 @@ const EmitterEntry& LightSampler::pick(double& u, double& probability) const {
     return entries_[k];
 }
 
-LightPositionSample LightSampler::samplePosition(double u0, double u1) const {
-    double pL = 0;
-    const EmitterEntry& entry = pick(u0, pL);
-    if (entry.kind != EmitterEntry::Kind::Triangle) return {};
-    return sampleTriangle(entry, pL, u0, u1);
+LightSample LightSampler::sampleLight(double u0, double u1) const {
+    LightSample s;
+    const EmitterEntry& entry = pick(u0, s.probability);
+    s.entry = &entry;
+    s.u0 = u0;
+    s.u1 = u1;
+    if (entry.kind == EmitterEntry::Kind::Triangle) s.position = sampleTriangle(entry, s.probability, u0, u1);
+    return s;
+}
+
+LightPositionSample LightSampler::samplePosition(double u0, double u1) const { return sampleLight(u0, u1).position; }
+
+PathStart LightSampler::samplePath(double u0, double u1, double u2, double u3) const {
+    return startPath(sampleLight(u0, u1), u2, u3);
 }
 
 LightPositionSample LightSampler::sampleTriangle(const EmitterEntry& entry, double pL, double u0, double u1) const {
@@ -176,13 +199,13 @@ LightPositionSample LightSampler::sampleTriangle(const EmitterEntry& entry, doub
     return s;
 }
 
-PathStart LightSampler::samplePath(double u0, double u1, double u2, double u3) const {
+PathStart LightSampler::startPath(const LightSample& light, double u2, double u3) const {
     PathStart p;
-    double pL = 0;
-    const EmitterEntry& entry = pick(u0, pL);
+    const EmitterEntry& entry = *light.entry;
+    const double pL = light.probability, u0 = light.u0, u1 = light.u1;
     if (entry.kind == EmitterEntry::Kind::Triangle) {
-        LightPositionSample s = sampleTriangle(entry, pL, u0, u1);
-    glm::vec3 n = s.vpl.normal;
+        const LightPositionSample& s = light.position;
+        glm::vec3 n = s.vpl.normal;
         float sides = 1.0f;
         if (s.vpl.doubleSided) {  // pick the side with u2, rescaled to keep its strata
             sides = 2.0f;

@@ -24,6 +24,16 @@ struct LightPositionSample {
     Vpl vpl;              // power = Le(y0) / p(y0); the walk divides by N
 };
 
+struct EmitterEntry;
+
+// Dims (0, 1) of a path: the light chosen in proportion to its power, and where on it.
+struct LightSample {
+    const EmitterEntry* entry = nullptr;
+    double probability = 0;  // of choosing the entry
+    double u0 = 0, u1 = 0;   // the coordinates, u0 rescaled into the entry's share
+    LightPositionSample position;  // area lights: the point and its level-0 VPL
+};
+
 // What one emitter offers to the power distribution.
 struct EmitterEntry {
     enum class Kind { Triangle, Punctual } kind = Kind::Triangle;
@@ -42,9 +52,12 @@ public:
     size_t triangleLightCount() const { return triangleLights_; }
     size_t punctualLightCount() const { return entries_.size() - triangleLights_; }
 
-    // dims (0, 1) of a path's point: a position on an area light, with its level-0 VPL.
+    // dims (0, 1) of a path's point: the light and the point on it (the level-0 VPL of an
+    // area light), and the path leaving it with dims (2, 3): startPath(sampleLight(u0, u1), ...)
+    // is samplePath(u0, u1, ...), so a walk that also keeps the level-0 VPL samples once.
+    LightSample sampleLight(double u0, double u1) const;
+    PathStart startPath(const LightSample& light, double u2, double u3) const;
     LightPositionSample samplePosition(double u0, double u1) const;
-    // dims (0..3): the start of a light path, position and outgoing direction.
     PathStart samplePath(double u0, double u1, double u2, double u3) const;
 
     // The exact level-0 VPL of every punctual light (one each, never N identical ones).
@@ -74,6 +87,8 @@ inline constexpr double kEdgeDistance = 2e-5;
 inline constexpr double kMaxEdgeInset = 1e-2;
 // The margin for the triangle p0 p1 p2 (world space).
 double edgeMargin(glm::vec3 p0, glm::vec3 p1, glm::vec3 p2, float sceneRadius);
+// The same from the triangle's doubled area and its longest edge, where the caller has them.
+float edgeMargin(float twiceArea, float longestEdge, float sceneRadius);
 // Maps Embree barycentrics (u, v) onto the triangle shrunk by `margin` about its centroid.
 inline void insetBarycentrics(float& u, float& v, double margin = kEdgeInset) {
     u = float(margin + (1.0 - 3.0 * margin) * double(u));

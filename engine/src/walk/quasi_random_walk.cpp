@@ -1,6 +1,7 @@
 #include "walk/quasi_random_walk.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <thread>
@@ -51,67 +52,156 @@ void compactSlots(const SlotTable& table, uint64_t firstSlot, WalkResult& result
     vpls.resize(kept);
 }
 
-// Traces path i through the levels the schedule gives it. Returns the rays it traced.
-uint64_t tracePath(uint64_t i, const SceneGeometry& geometry, const RayScene& rays, const LightSampler& lights,
-                   const PointSet& points, const WalkSchedule& schedule, SlotTable& table) {
-    const auto& nj = schedule.pathsAtLevel;
-    const double n0 = double(nj[0]);
-    // Level 0: the direct-light VPL on an area light (Hammersley takes its own point set here).
-    std::array<double, 2> direct = points.directLightSample(i);
-    LightPositionSample onLight = lights.samplePosition(direct[0], direct[1]);
-    if (onLight.onArea && hasEnergy(onLight.vpl.power)) {
-        onLight.vpl.power /= float(n0);
-        table.slots[table.levelOffset[0] + i] = onLight.vpl;
-        table.used[table.levelOffset[0] + i] = 1;
-    }
-    if (nj.size() < 2 || i >= nj[1]) return 0;
+// Paths are traced a chunk of kChunk consecutive indices at a time, level by level: the
+// chunk's points come from PointSet::sampleRange (incremental for Halton), and the rays of a
+// level go to Embree together, as packets.
+constexpr uint64_t kChunk = 256;
 
-    PathStart start = lights.samplePath(points.sample(i, 0), points.sample(i, 1), points.sample(i, 2),
-                                        points.sample(i, 3));
-    if (!start.valid) return 0;
-    const WalkRay first = firstRay(start, geometry.radius());
-    glm::vec3 origin = first.origin, direction = first.direction;
-    glm::vec3 beta = start.throughput;
-    uint64_t traced = 0;
-    for (size_t j = 1; j < nj.size() && i < nj[j]; ++j) {
-        RayHit hit = rays.intersect(origin, direction);
-        ++traced;
-        if (!hit.hit) break;
-        insetHitOffEdges(geometry, hit);
-        SurfacePoint sp = geometry.surfacePoint(hit.instance, hit.primitive, hit.triangle, hit.u, hit.v);
-        // Both faces reflect (SPEC §1); the normals turn to the side the light arrives from.
-        if (glm::dot(sp.geometricNormal, direction) > 0) {
-            sp.geometricNormal = -sp.geometricNormal;
-            sp.shadingNormal = -sp.shadingNormal;
+// The chunk's paths still going at a level, in path order.
+struct LivePaths {
+    uint32_t count = 0;
+    std::array<uint32_t, kChunk> path;  // index in the chunk
+    std::array<glm::vec3, kChunk> origin, direction, beta;
+};
+
+struct Walk {
+    const SceneGeometry& geometry;
+    const RayScene& rays;
+    const LightSampler& lights;
+    const PointSet& points;
+    const WalkSchedule& schedule;
+    SlotTable& table;
+
+    // How many of the chunk's paths, from its first, reach level j (path i does while i < N_j).
+    uint64_t pathsReaching(size_t j, uint64_t begin, uint64_t end) const {
+        if (j >= schedule.pathsAtLevel.size()) return 0;
+        return std::min(end, std::max(begin, schedule.pathsAtLevel[j])) - begin;
+    }
+
+    // The slot of (level, path), marked used: the VPL is written in place (building it
+    // elsewhere and copying it cost the walk ~10 % in stalled store forwarding, perf).
+    Vpl& slot(size_t level, uint64_t path) {
+        table.used[table.levelOffset[level] + path] = 1;
+        return table.slots[table.levelOffset[level] + path];
+    }
+
+    // Level 0 of every path of the chunk (the direct-light VPL on an area light) and the first
+    // ray of those that go on. Hammersley takes its own point set for level 0.
+    void startPaths(uint64_t begin, uint64_t end, LivePaths& live) {
+        const uint64_t n = end - begin, going = pathsReaching(1, begin, end);
+        std::array<double, kChunk> u0, u1, u2, u3;
+        points.sampleRange(begin, n, 0, u0.data());
+        points.sampleRange(begin, n, 1, u1.data());
+        points.sampleRange(begin, going, 2, u2.data());
+        points.sampleRange(begin, going, 3, u3.data());
+        const bool shared = points.directLightIsPathStart();
+        const float n0 = float(schedule.pathsAtLevel[0]);
+        live.count = 0;
+        for (uint64_t k = 0; k < n; ++k) {
+            const uint64_t i = begin + k;
+            const LightSample light = lights.sampleLight(u0[k], u1[k]);
+            LightPositionSample direct;
+            if (!shared) {
+                std::array<double, 2> d = points.directLightSample(i);
+                direct = lights.samplePosition(d[0], d[1]);
+            }
+            const LightPositionSample& onLight = shared ? light.position : direct;
+            if (onLight.onArea && hasEnergy(onLight.vpl.power)) {
+                Vpl& vpl = slot(0, i);
+                vpl = onLight.vpl;
+                vpl.power /= n0;
+            }
+            if (k >= going) continue;
+            PathStart start = lights.startPath(light, u2[k], u3[k]);
+            if (!start.valid) continue;
+            const WalkRay first = firstRay(start, geometry.radius());
+            const uint32_t m = live.count++;
+            live.path[m] = uint32_t(k);
+            live.origin[m] = first.origin;
+            live.direction[m] = first.direction;
+            live.beta[m] = start.throughput;
         }
-        glm::vec3 rho = geometry.albedo(sp.material, sp.uv);
-        if (!hasEnergy(rho)) break;
-        Vpl vpl;
-        vpl.kind = VplKind::Surface;
-        vpl.level = uint32_t(j);
-        vpl.position = sp.position;
-        vpl.normal = sp.shadingNormal;
-        vpl.power = beta * rho * (kInvPi / float(nj[j]));  // P = beta_j rho / pi / N_j
-        table.slots[table.levelOffset[j] + i] = vpl;
-        table.used[table.levelOffset[j] + i] = 1;
-
-        beta *= rho;
-        direction = cosineDirection(sp.shadingNormal, points.sample(i, uint32_t(2 * j + 2)),
-                                    points.sample(i, uint32_t(2 * j + 3)));
-        direction = aboveSurface(direction, sp.geometricNormal);
-        origin = offsetRayOrigin(sp.position, sp.geometricNormal, direction, geometry.radius());
     }
-    return traced;
-}
+
+    // Traces the live paths' level-j rays; each hit leaves a VPL and, where the path reaches
+    // level j + 1, its next ray. Returns the rays traced.
+    uint64_t reflect(size_t j, uint64_t begin, uint64_t end, LivePaths& live) {
+        std::array<RayHit, kChunk> hits;
+        rays.intersect(live.origin.data(), live.direction.data(), live.count, hits.data());
+        const uint64_t going = pathsReaching(j + 1, begin, end);
+        std::array<double, kChunk> u0, u1;
+        points.sampleRange(begin, going, uint32_t(2 * j + 2), u0.data());
+        points.sampleRange(begin, going, uint32_t(2 * j + 3), u1.data());
+        const float nj = float(schedule.pathsAtLevel[j]);
+        const uint32_t traced = live.count;
+        uint32_t kept = 0;
+        for (uint32_t m = 0; m < traced; ++m) {  // kept <= m: the list is rewritten in place
+            if (!hits[m].hit) continue;
+            const uint32_t k = live.path[m];
+            const SurfacePoint sp = walkHitPoint(geometry, hits[m], live.direction[m]);
+            const glm::vec3 rho = geometry.albedo(sp.material, sp.uv);
+            if (!hasEnergy(rho)) continue;
+            Vpl& vpl = slot(j, begin + k);
+            vpl.position = sp.position;
+            vpl.normal = sp.shadingNormal;
+            vpl.power = live.beta[m] * rho * (kInvPi / nj);  // P = beta_j rho / pi / N_j
+            vpl.kind = VplKind::Surface;
+            vpl.level = uint32_t(j);
+            vpl.doubleSided = false;
+            if (k >= going) continue;
+            glm::vec3 direction = aboveSurface(cosineDirection(sp.shadingNormal, u0[k], u1[k]), sp.geometricNormal);
+            live.path[kept] = k;
+            live.beta[kept] = live.beta[m] * rho;
+            live.direction[kept] = direction;
+            live.origin[kept] = offsetRayOrigin(sp.position, sp.geometricNormal, direction, geometry.radius());
+            ++kept;
+        }
+        live.count = kept;
+        return traced;
+    }
+
+    // Paths begin .. end - 1 through every level the schedule gives them. Returns the rays.
+    uint64_t traceChunk(uint64_t begin, uint64_t end) {
+        LivePaths live;
+        startPaths(begin, end, live);
+        uint64_t traced = 0;
+        for (size_t j = 1; j < schedule.pathsAtLevel.size() && live.count > 0; ++j) traced += reflect(j, begin, end, live);
+        return traced;
+    }
+};
 
 }  // namespace
 
-// Off the edges, so that the next ray does not start in a neighbouring wall's plane and the
-// VPL's shadow map does not clip that wall away.
-void insetHitOffEdges(const SceneGeometry& geometry, RayHit& hit) {
-    glm::vec3 corners[3];
-    geometry.worldTriangle(hit.instance, hit.primitive, hit.triangle, corners);
-    insetBarycentrics(hit.u, hit.v, edgeMargin(corners[0], corners[1], corners[2], geometry.radius()));
+SurfacePoint walkHitPoint(const SceneGeometry& geometry, const RayHit& hit, glm::vec3 direction) {
+    const PreparedInstance& inst = geometry.instances()[size_t(hit.instance)];
+    const PreparedPrimitive& p = geometry.meshes()[size_t(inst.mesh)].primitives[size_t(hit.primitive)];
+    const uint32_t i0 = p.indices[3 * hit.triangle], i1 = p.indices[3 * hit.triangle + 1],
+                   i2 = p.indices[3 * hit.triangle + 2];
+    // The corners in world space once: the margin, the position and the face normal all use them.
+    const glm::vec3 p0 = glm::vec3(inst.toWorld * glm::vec4(p.positions[i0], 1.0f));
+    const glm::vec3 e1 = glm::mat3(inst.toWorld) * (p.positions[i1] - p.positions[i0]);
+    const glm::vec3 e2 = glm::mat3(inst.toWorld) * (p.positions[i2] - p.positions[i0]);
+    const glm::vec3 face = glm::cross(e1, e2);
+    const float twiceArea = glm::length(face);
+    const glm::vec3 e3 = e2 - e1;
+    const float longest = std::sqrt(std::max({glm::dot(e1, e1), glm::dot(e2, e2), glm::dot(e3, e3)}));
+    float u = hit.u, v = hit.v;
+    insetBarycentrics(u, v, edgeMargin(twiceArea, longest, geometry.radius()));
+    const float w = 1.0f - u - v;
+    SurfacePoint s;
+    s.material = p.material;
+    s.position = p0 + u * e1 + v * e2;
+    s.geometricNormal = twiceArea > 0 ? face / twiceArea : glm::vec3(0, 0, 1);
+    glm::vec3 ns = inst.normalToWorld * (w * p.normals[i0] + u * p.normals[i1] + v * p.normals[i2]);
+    const float len = glm::length(ns);
+    s.shadingNormal = len > 0 ? ns / len : s.geometricNormal;
+    if (glm::dot(s.shadingNormal, s.geometricNormal) < 0) s.shadingNormal = -s.shadingNormal;
+    if (glm::dot(s.geometricNormal, direction) > 0) {
+        s.geometricNormal = -s.geometricNormal;
+        s.shadingNormal = -s.shadingNormal;
+    }
+    if (!p.uvs.empty()) s.uv = w * p.uvs[i0] + u * p.uvs[i1] + v * p.uvs[i2];
+    return s;
 }
 
 WalkResult quasiRandomWalk(const SceneGeometry& geometry, const RayScene& rays, const LightSampler& lights,
@@ -130,13 +220,11 @@ WalkResult quasiRandomWalk(const SceneGeometry& geometry, const RayScene& rays, 
     SlotTable table = makeSlots(schedule, result.vpls);
     unsigned threads = settings.threads ? settings.threads : std::max(1u, std::thread::hardware_concurrency());
     std::atomic<uint64_t> next{0}, traced{0};
-    const uint64_t chunk = 256;
     auto worker = [&] {
+        Walk walk{geometry, rays, lights, *points, schedule, table};
         uint64_t local = 0;
-        for (uint64_t begin; (begin = next.fetch_add(chunk)) < settings.paths;) {
-            uint64_t end = std::min<uint64_t>(settings.paths, begin + chunk);
-            for (uint64_t i = begin; i < end; ++i) local += tracePath(i, geometry, rays, lights, *points, schedule, table);
-        }
+        for (uint64_t begin; (begin = next.fetch_add(kChunk)) < settings.paths;)
+            local += walk.traceChunk(begin, std::min<uint64_t>(settings.paths, begin + kChunk));
         traced += local;
     };
     std::vector<std::thread> pool;

@@ -31,9 +31,12 @@ struct WalkResult {
     uint64_t raysTraced = 0;
 };
 
-// Moves a hit off its triangle's edges (edgeMargin of walk/light_sampler.h): every walk calls
-// this before turning a hit into a VPL or a new ray origin.
-void insetHitOffEdges(const SceneGeometry& geometry, RayHit& hit);
+// The surface point where a walk ray arriving along `direction` leaves its VPL and the next
+// ray: the hit moved off its triangle's edges (edgeMargin of walk/light_sampler.h), so that
+// the next ray does not start in a neighbouring wall's plane and the VPL's shadow map does not
+// clip that wall away; its normals turned to the side the light arrives from, since both faces
+// reflect (SPEC §1). Every walk takes its hits through this.
+SurfacePoint walkHitPoint(const SceneGeometry& geometry, const RayHit& hit, glm::vec3 direction);
 
 WalkResult quasiRandomWalk(const SceneGeometry& geometry, const RayScene& rays, const LightSampler& lights,
                            const WalkSettings& settings);

@@ -175,6 +175,48 @@ RayHit RayScene::intersect(glm::vec3 origin, glm::vec3 direction, float tMax) co
     return hit;
 }
 
+void RayScene::intersect(const glm::vec3* origins, const glm::vec3* directions, size_t count, RayHit* hits) const {
+    constexpr size_t kWidth = 8;
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    for (size_t first = 0; first < count; first += kWidth) {
+        const size_t n = std::min(kWidth, count - first);
+        alignas(32) int valid[kWidth];
+        alignas(32) RTCRayHit8 rh;
+        for (size_t k = 0; k < kWidth; ++k) {
+            valid[k] = k < n ? -1 : 0;
+            const glm::vec3 o = origins[first + std::min(k, n - 1)], d = directions[first + std::min(k, n - 1)];
+            rh.ray.org_x[k] = o.x;
+            rh.ray.org_y[k] = o.y;
+            rh.ray.org_z[k] = o.z;
+            rh.ray.dir_x[k] = d.x;
+            rh.ray.dir_y[k] = d.y;
+            rh.ray.dir_z[k] = d.z;
+            rh.ray.tnear[k] = 0.0f;
+            rh.ray.tfar[k] = INFINITY;
+            rh.ray.time[k] = 0.0f;
+            rh.ray.mask[k] = ~0u;
+            rh.ray.id[k] = 0;
+            rh.ray.flags[k] = 0;
+            rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+            rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+        }
+        rtcIntersect8(valid, impl_->top, &context, &rh);
+        for (size_t k = 0; k < n; ++k) {
+            RayHit& hit = hits[first + k];
+            hit = RayHit{};
+            if (rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;
+            hit.hit = true;
+            hit.t = rh.ray.tfar[k];
+            hit.instance = int(rh.hit.instID[0][k]);
+            hit.primitive = int(rh.hit.geomID[k]);
+            hit.triangle = rh.hit.primID[k];
+            hit.u = rh.hit.u[k];
+            hit.v = rh.hit.v[k];
+        }
+    }
+}
+
 bool RayScene::occluded(glm::vec3 origin, glm::vec3 direction, float tMax) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);

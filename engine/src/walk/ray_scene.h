@@ -38,6 +38,11 @@ public:
     Status updateInstanceTransforms(const SceneGeometry& geometry, const std::vector<int>& changed);
 
     RayHit intersect(glm::vec3 origin, glm::vec3 direction, float tMax = INFINITY) const;
+    // hits[k] = intersect(origins[k], directions[k]) for k < count, traced as packets of 8
+    // (rtcIntersect8): in a small scene a packet visits each BVH node once for all its rays,
+    // which measured 1.6x the rays per second of single rays on a 36-triangle box. The hits are
+    // the same up to rounding of t and the barycentrics.
+    void intersect(const glm::vec3* origins, const glm::vec3* directions, size_t count, RayHit* hits) const;
     bool occluded(glm::vec3 origin, glm::vec3 direction, float tMax) const;
 
     struct Impl;
