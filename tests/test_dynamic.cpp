@@ -207,7 +207,7 @@ TEST(RaySceneUpdate, MovedInstancesMatchARebuild) {
     Scene animatedBox = animatedCornellBox();
     Scene at0 = posedAt(animatedBox, 0.0), at2 = posedAt(animatedBox, 2.0);
     SceneGeometry g0(at0), g2(at2);
-    auto moved = RayScene::build(g0);
+    auto moved = RayScene::build(g0, RayScene::Motion::Movable);
     auto fresh = RayScene::build(g2);
     ASSERT_TRUE(moved.ok() && fresh.ok());
     ASSERT_TRUE((*moved)->updateInstanceTransforms(g2, {1, 2}).ok());
@@ -234,11 +234,51 @@ TEST(RaySceneUpdate, MovedInstancesMatchARebuild) {
     flat.instances[2].transform.m[5] = 0.0f;  // the block squashed to zero height
     SceneGeometry gFlat(flat);
     ASSERT_TRUE((*moved)->updateInstanceTransforms(gFlat, {2}).ok());
-    auto freshFlat = RayScene::build(gFlat);
+    // Movable like `moved`: the squashed block's top and bottom coincide, and which of two
+    // faces at one distance a ray reports depends on how the BVH was built.
+    auto freshFlat = RayScene::build(gFlat, RayScene::Motion::Movable);
     ASSERT_TRUE(freshFlat.ok());
     EXPECT_EQ(compare(**moved, **freshFlat, centre), 0);
     ASSERT_TRUE((*moved)->updateInstanceTransforms(g2, {2}).ok());
     EXPECT_EQ(compare(**moved, **fresh, centre), 0);
+}
+
+// A static ray scene copies the meshes of one instance into world space; it answers as the
+// instanced (movable) one does, and refuses to move.
+TEST(RaySceneUpdate, StaticSceneAnswersAsMovableAndRefusesToMove) {
+    Scene box = posedAt(animatedCornellBox(), 1.0);
+    SceneGeometry g(box);
+    auto movable = RayScene::build(g, RayScene::Motion::Movable);
+    auto fixed = RayScene::build(g);
+    ASSERT_TRUE(movable.ok() && fixed.ok());
+    std::vector<glm::vec3> origins, directions;
+    for (int i = 0; i < 1000; ++i) {
+        double z = 1.0 - 2.0 * (i + 0.5) / 1000.0, phi = i * 2.399963229728653, r = std::sqrt(1 - z * z);
+        origins.push_back(glm::vec3(0.25f, 0.3f, 0.3f));
+        directions.push_back(glm::vec3(float(r * std::cos(phi)), float(r * std::sin(phi)), float(z)));
+    }
+    std::vector<RayHit> packets(origins.size());
+    (*fixed)->intersect(origins.data(), directions.data(), origins.size(), packets.data());
+    int hits = 0;
+    for (size_t i = 0; i < origins.size(); ++i) {
+        RayHit a = (*movable)->intersect(origins[i], directions[i]), b = (*fixed)->intersect(origins[i], directions[i]);
+        const RayHit& c = packets[i];
+        hits += a.hit;
+        ASSERT_EQ(a.hit, b.hit);
+        ASSERT_EQ(a.hit, c.hit);
+        if (!a.hit) continue;
+        EXPECT_EQ(a.instance, b.instance);
+        EXPECT_EQ(a.primitive, b.primitive);
+        EXPECT_EQ(a.triangle, b.triangle);
+        EXPECT_NEAR(a.t, b.t, 1e-5f);
+        EXPECT_EQ(c.instance, b.instance);
+        EXPECT_EQ(c.primitive, b.primitive);
+        EXPECT_EQ(c.triangle, b.triangle);
+        EXPECT_NEAR(c.t, b.t, 1e-5f);
+    }
+    EXPECT_GT(hits, 700);  // the box is open at the front
+    Status moved = (*fixed)->updateInstanceTransforms(g, {1});
+    EXPECT_FALSE(moved.ok());
 }
 
 TEST(FramePath, FormatsOneIntegerConversion) {

@@ -138,7 +138,7 @@ Result<std::unique_ptr<DynamicWalk>> DynamicWalk::create(const Scene& scene, con
     walk->geometry_ = std::make_unique<SceneGeometry>(*walk->scene_);
     if (LightSampler(*walk->geometry_).empty())
         return Status::failure(scene.source + ": no light emits (every emitter has zero power or zero area)");
-    auto rays = RayScene::build(*walk->geometry_);
+    auto rays = RayScene::build(*walk->geometry_, RayScene::Motion::Movable);
     if (!rays) return Status::failure(scene.source + ": " + rays.message());
     walk->rays_ = std::move(*rays);
     walk->meanAlbedo_ = std::min(walk->geometry_->meanAlbedo(), kMaxMeanAlbedo);

@@ -123,7 +123,9 @@ glm::vec3 cosineDirection(glm::vec3 n, double u0, double u1) {
     float z = std::sqrt(std::max(0.0f, 1.0f - x * x - y * y));
     glm::vec3 t, bt;
     orthonormalBasis(n, t, bt);
-    return glm::normalize(x * t + y * bt + z * n);
+    // Unit to rounding without a normalize (x^2 + y^2 + z^2 = 1 in an orthonormal frame): its
+    // square root and division were 40 % of this function's time in the walk (perf).
+    return x * t + y * bt + z * n;
 }
 
 LightSampler::LightSampler(const SceneGeometry& geometry) : geometry_(&geometry) {

@@ -100,7 +100,8 @@ float spotFalloff(float cosAngle, float cosInner, float cosOuter);
 
 // Unit vectors t, b completing n to an orthonormal frame (Duff et al. 2017).
 void orthonormalBasis(glm::vec3 n, glm::vec3& t, glm::vec3& b);
-// Cosine-distributed direction around n from two uniform numbers (concentric disk map).
+// Cosine-distributed direction around the unit vector n from two uniform numbers (concentric
+// disk map); unit length up to float rounding.
 glm::vec3 cosineDirection(glm::vec3 n, double u0, double u1);
 
 }  // namespace irad

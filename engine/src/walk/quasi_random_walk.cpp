@@ -191,10 +191,10 @@ SurfacePoint walkHitPoint(const SceneGeometry& geometry, const RayHit& hit, glm:
     SurfacePoint s;
     s.material = p.material;
     s.position = p0 + u * e1 + v * e2;
-    s.geometricNormal = twiceArea > 0 ? face / twiceArea : glm::vec3(0, 0, 1);
+    s.geometricNormal = twiceArea > 0 ? face * (1.0f / twiceArea) : glm::vec3(0, 0, 1);
     glm::vec3 ns = inst.normalToWorld * (w * p.normals[i0] + u * p.normals[i1] + v * p.normals[i2]);
     const float len = glm::length(ns);
-    s.shadingNormal = len > 0 ? ns / len : s.geometricNormal;
+    s.shadingNormal = len > 0 ? ns * (1.0f / len) : s.geometricNormal;
     if (glm::dot(s.shadingNormal, s.geometricNormal) < 0) s.shadingNormal = -s.shadingNormal;
     if (glm::dot(s.geometricNormal, direction) > 0) {
         s.geometricNormal = -s.geometricNormal;

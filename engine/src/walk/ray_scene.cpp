@@ -16,7 +16,26 @@ struct RayScene::Impl {
     // Per instance: the world-space copy updateInstanceTransforms() made for a singular
     // transform (null: none), replaced and released when the instance moves again.
     std::vector<RTCScene> movedCopies;
+    // Per top-level geometry ID past the instances: the (instance, primitive) whose world-space
+    // copy it is (meshes of one instance in a static scene).
+    std::vector<std::pair<int, int>> worldCopies;
+    bool movable = false;
     std::string error;
+
+    // The hit in irad's terms: instance and primitive, through worldCopies for copied meshes.
+    void identify(unsigned geomID, unsigned instID, RayHit& hit) const {
+        if (instID != RTC_INVALID_GEOMETRY_ID) {
+            hit.instance = int(instID);
+            hit.primitive = int(geomID);
+        } else {
+            const std::pair<int, int>& owner = worldCopies[geomID - firstCopyID];
+            hit.instance = owner.first;
+            hit.primitive = owner.second;
+        }
+    }
+    // Instances keep their index as geometry ID; the copies are numbered after them (Embree
+    // keeps a table as long as the largest ID).
+    unsigned firstCopyID = 0;
 
     ~Impl() {
         if (top) rtcReleaseScene(top);
@@ -58,8 +77,9 @@ static bool isSingular(const glm::mat3& m) {
     return !(std::abs(double(glm::determinant(m))) > 1e-6 * scale);
 }
 
-Result<std::unique_ptr<RayScene>> RayScene::build(const SceneGeometry& geometry) {
+Result<std::unique_ptr<RayScene>> RayScene::build(const SceneGeometry& geometry, Motion motion) {
     auto impl = std::make_unique<Impl>();
+    impl->movable = motion == Motion::Movable;
     impl->device = rtcNewDevice(nullptr);
     if (!impl->device) return Status::failure("Embree: could not create a device");
     rtcSetDeviceErrorFunction(impl->device, recordEmbreeError, impl.get());
@@ -77,7 +97,21 @@ Result<std::unique_ptr<RayScene>> RayScene::build(const SceneGeometry& geometry)
     }
     impl->top = rtcNewScene(impl->device);
     const auto& instances = geometry.instances();
+    impl->firstCopyID = unsigned(instances.size());
+    std::vector<int> users(geometry.meshes().size(), 0);
+    for (const PreparedInstance& inst : instances) users[size_t(inst.mesh)]++;
     for (size_t i = 0; i < instances.size(); ++i) {
+        if (!impl->movable && users[size_t(instances[i].mesh)] == 1) {
+            const PreparedMesh& mesh = geometry.meshes()[instances[i].mesh];
+            for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
+                if (mesh.primitives[pi].triangleCount() == 0) continue;
+                RTCGeometry geom = triangleGeometry(impl->device, mesh.primitives[pi], instances[i].toWorld);
+                rtcAttachGeometryByID(impl->top, geom, impl->firstCopyID + unsigned(impl->worldCopies.size()));
+                rtcReleaseGeometry(geom);
+                impl->worldCopies.emplace_back(int(i), int(pi));
+            }
+            continue;
+        }
         RTCGeometry inst = rtcNewGeometry(impl->device, RTC_GEOMETRY_TYPE_INSTANCE);
         glm::mat4 toWorld = instances[i].toWorld;
         RTCScene placed = impl->meshScenes[instances[i].mesh];
@@ -109,6 +143,7 @@ Result<std::unique_ptr<RayScene>> RayScene::build(const SceneGeometry& geometry)
 }
 
 Status RayScene::updateInstanceTransforms(const SceneGeometry& geometry, const std::vector<int>& changed) {
+    if (!impl_->movable) return Status::failure("Embree: the scene was built static; its instances cannot move");
     const auto& instances = geometry.instances();
     for (int i : changed) {
         if (i < 0 || size_t(i) >= instances.size())
@@ -167,8 +202,7 @@ RayHit RayScene::intersect(glm::vec3 origin, glm::vec3 direction, float tMax) co
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return hit;
     hit.hit = true;
     hit.t = rh.ray.tfar;
-    hit.instance = int(rh.hit.instID[0]);
-    hit.primitive = int(rh.hit.geomID);
+    impl_->identify(rh.hit.geomID, rh.hit.instID[0], hit);
     hit.triangle = rh.hit.primID;
     hit.u = rh.hit.u;
     hit.v = rh.hit.v;
@@ -208,8 +242,7 @@ void RayScene::intersect(const glm::vec3* origins, const glm::vec3* directions, 
             if (rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;
             hit.hit = true;
             hit.t = rh.ray.tfar[k];
-            hit.instance = int(rh.hit.instID[0][k]);
-            hit.primitive = int(rh.hit.geomID[k]);
+            impl_->identify(rh.hit.geomID[k], rh.hit.instID[0][k], hit);
             hit.triangle = rh.hit.primID[k];
             hit.u = rh.hit.u[k];
             hit.v = rh.hit.v[k];

@@ -24,7 +24,12 @@ struct RayHit {
 // and safe from many threads.
 class RayScene {
 public:
-    static Result<std::unique_ptr<RayScene>> build(const SceneGeometry& geometry);
+    // Static: a mesh that only one instance uses is copied into the top-level scene in world
+    // space, which saves Embree the instance step (the Cornell box is one instance: 1.15x the
+    // rays per second); meshes used several times stay instanced, so memory does not grow.
+    // Movable: every mesh stays instanced, as updateInstanceTransforms needs.
+    enum class Motion { Static, Movable };
+    static Result<std::unique_ptr<RayScene>> build(const SceneGeometry& geometry, Motion motion = Motion::Static);
     ~RayScene();
     RayScene(const RayScene&) = delete;
     RayScene& operator=(const RayScene&) = delete;
@@ -33,8 +38,8 @@ public:
     // changed only in its instance transforms (same meshes, same instances of them as at
     // build()): each changed instance geometry gets its new transform and the top-level BVH is
     // rebuilt over the instances; the meshes' BVHs are kept. An instance whose transform
-    // is singular gets a world-space copy of its mesh instead (as build() does). Not safe
-    // while queries run.
+    // is singular gets a world-space copy of its mesh instead (as build() does). Needs a scene
+    // built Movable; not safe while queries run.
     Status updateInstanceTransforms(const SceneGeometry& geometry, const std::vector<int>& changed);
 
     RayHit intersect(glm::vec3 origin, glm::vec3 direction, float tMax = INFINITY) const;
