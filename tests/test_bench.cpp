@@ -171,7 +171,7 @@ TEST(ReferenceCache, SecondIdenticalRequestIsACacheHit) {
 const char* kExpectedHeader =
     "kind,factor,scene,scene_hash,sampler,paths,spp,width,height,shadow_res,clamp,max_bounces,seed,vpls,levels,"
     "walk_s,shadow_s,shading_s,resolve_s,total_s,relRMSE,relRMSE_lit,relMSE,mean_ratio_r,mean_ratio_g,mean_ratio_b,"
-    "mean_ratio_lit_r,mean_ratio_lit_g,mean_ratio_lit_b,relRMSE_lit_vs_base,ref_spp,interleave";
+    "mean_ratio_lit_r,mean_ratio_lit_g,mean_ratio_lit_b,relRMSE_lit_vs_base,ref_spp,interleave,batch";
 
 TEST(Bench, TinySweepWritesWellFormedCsvPlotAndSummary) {
     std::string cache = freshCache("bench_tiny_cache"), dir = outputPath("bench_tiny");
@@ -220,6 +220,7 @@ TEST(Bench, TinySweepWritesWellFormedCsvPlotAndSummary) {
             EXPECT_EQ(f[col["width"]], "8");
         }
         EXPECT_EQ(f[col["interleave"]], f[col["factor"]] == "interleave" ? "2" : "1") << lines[i];
+        EXPECT_EQ(f[col["batch"]], "32") << lines[i];  // the default
         EXPECT_EQ(f[col["scene"]], "builtin:cornell-box");
         EXPECT_EQ(f[col["ref_spp"]], "16");
     }
@@ -246,6 +247,41 @@ TEST(Bench, TinySweepWritesWellFormedCsvPlotAndSummary) {
               std::string::npos)
         << again.output;
     EXPECT_EQ(splitLines(readFile(dir + "/again/bench.csv")).size(), 2u);
+}
+
+// --shadow-res, --clamp, --interleave and --batch set the base that every irad row starts from,
+// and --target-error hands them on to the render options it prints.
+TEST(Bench, BaseSettingsApplyToEveryRowAndReachTheRenderOptions) {
+    std::string cache = freshCache("bench_base_cache"), dir = outputPath("bench_base");
+    runCommand("rm -rf '" + dir + "'");
+    CommandResult r = irad("bench -o " + dir +
+                               " --width 16 --height 16 --samplers halton --min-paths 64 --max-paths 128 --ref-spp 16"
+                               " --pt-max-spp 0 --floor-paths 0 --base-paths 64 --shadow-res-values none"
+                               " --clamp-values none --sizes none --interleave-values none"
+                               " --shadow-res 32 --clamp 0.2 --interleave 2 --batch 4 --target-error 10",
+                           cache);
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    std::vector<std::string> lines = splitLines(readFile(dir + "/bench.csv"));
+    ASSERT_EQ(lines.size(), 3u) << readFile(dir + "/bench.csv");  // N = 64, 128
+    std::vector<std::string> header = splitCommas(lines[0]);
+    std::map<std::string, size_t> col;
+    for (size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
+    for (size_t i = 1; i < lines.size(); ++i) {
+        std::vector<std::string> f = splitCommas(lines[i]);
+        EXPECT_EQ(f[col["shadow_res"]], "32") << lines[i];
+        EXPECT_EQ(f[col["clamp"]], "0.2") << lines[i];
+        EXPECT_EQ(f[col["interleave"]], "2") << lines[i];
+        EXPECT_EQ(f[col["batch"]], "4") << lines[i];
+    }
+    EXPECT_NE(r.output.find("--shadow-res 32 --clamp 0.2 --interleave 2 --batch 4"), std::string::npos) << r.output;
+    // render --target-error takes the batch from the row: passes of at most 4 VPLs.
+    std::string out = outputPath("bench_base.exr");
+    CommandResult render = irad("render --width 16 --height 16 --target-error 10 --bench-csv " + dir +
+                                    "/bench.csv -o " + out,
+                                cache);
+    ASSERT_EQ(render.exitCode, 0) << render.output;
+    EXPECT_NE(render.output.find("interleave 2 batch 4"), std::string::npos) << render.output;
+    EXPECT_NE(render.output.find("of up to 4 VPLs"), std::string::npos) << render.output;
 }
 
 // Hand-written: the cheapest row meeting the bound is row 4; cheaper rows are a path-tracer row,
@@ -312,6 +348,9 @@ TEST(Bench, AnswersHelpAndRejectsBadOptions) {
     EXPECT_NE(help.output.find("usage: irad bench"), std::string::npos);
     EXPECT_EQ(irad("bench --samplers sobol").exitCode, 2);
     EXPECT_EQ(irad("bench --max-seconds 0").exitCode, 2);
+    EXPECT_EQ(irad("bench --batch 0").exitCode, 2);
+    EXPECT_EQ(irad("bench --interleave 5").exitCode, 2);
+    EXPECT_EQ(irad("bench --clamp -1").exitCode, 2);
     EXPECT_EQ(irad("bench --from x.csv").exitCode, 2);  // --from needs --target-error
     CommandResult missing = irad("bench --target-error 0.1 --from /nonexistent/bench.csv");
     EXPECT_EQ(missing.exitCode, 1);

@@ -174,12 +174,13 @@ private:
     };
 
     std::string key(const RenderSettings& s) const {
-        return fmt("%s/%u/%u/%u/%g/%ux%u/%u", samplerName(s.sampler), s.paths, s.maxBounces, s.shadowResolution,
-                   double(s.clamp), s.width, s.height, s.interleave);
+        return fmt("%s/%u/%u/%u/%g/%ux%u/%u/%u", samplerName(s.sampler), s.paths, s.maxBounces, s.shadowResolution,
+                   double(s.clamp), s.width, s.height, s.interleave, s.vplsPerBatch);
     }
     bool isBaseLike(const RenderSettings& s) const {
         return s.sampler == base_.sampler && s.shadowResolution == base_.shadowResolution && s.clamp == base_.clamp &&
-               s.width == base_.width && s.height == base_.height && s.interleave == base_.interleave;
+               s.width == base_.width && s.height == base_.height && s.interleave == base_.interleave &&
+               s.vplsPerBatch == base_.vplsPerBatch;
     }
     const Image& referenceFor(uint32_t width) {
         uint32_t d = base_.width / width;
@@ -239,6 +240,7 @@ std::optional<size_t> Bench::point(const RenderSettings& s, const std::string& f
     r.maxBounces = s.maxBounces;
     r.seed = s.seed;
     r.interleave = s.interleave;
+    r.batch = s.vplsPerBatch;
     r.vpls = best.vplCount;
     r.levels = best.levels;
     r.walkS = best.walkSeconds, r.shadowS = best.shadowSeconds, r.shadingS = best.shadingSeconds;
@@ -427,7 +429,7 @@ std::string Bench::summary() {
     s << "reference: " << opt_.refSpp << " spp path tracer, " << referenceNote_ << "\n";
     s << "base settings: " << samplerName(base_.sampler) << " N=" << base_.paths << " shadow-res "
       << base_.shadowResolution << " clamp " << fmt("%g", double(base_.clamp)) << " max-bounces " << base_.maxBounces
-      << " batch " << base_.vplsPerBatch << "\n";
+      << " interleave " << base_.interleave << " batch " << base_.vplsPerBatch << "\n";
     s << "\nconvergence (least squares of log relRMSE_lit; the reference's own noise flattens the tail):\n";
     std::vector<Curve> cs = curves();
     for (const Curve& c : cs) {
@@ -477,9 +479,12 @@ void Bench::plot(const std::string& path) {
     plot::LogLogChart chart;
     chart.title = "relRMSE_lit versus time: " + sceneName_ + " " + std::to_string(base_.width) + "x" +
                   std::to_string(base_.height);
-    chart.notes.push_back(fmt("%s, %u CPU cores; reference %u spp; irad: shadow-res %u, clamp %g; labels: N (irad), spp (path tracer)",
+    std::string tuned;
+    if (base_.interleave > 1) tuned += fmt(", interleave %u", base_.interleave);
+    if (base_.vplsPerBatch > 0) tuned += fmt(", batch %u", base_.vplsPerBatch);
+    chart.notes.push_back(fmt("%s, %u CPU cores; reference %u spp; irad: shadow-res %u, clamp %g%s; labels: N (irad), spp (path tracer)",
                               device_.c_str(), std::thread::hardware_concurrency(), opt_.refSpp, base_.shadowResolution,
-                              double(base_.clamp)));
+                              double(base_.clamp), tuned.c_str()));
     chart.xLabel = "wall time per image (s)";
     chart.yLabel = "relRMSE_lit";
     size_t i = 0;
@@ -512,6 +517,10 @@ int Bench::run() {
     base_.width = opt_.width, base_.height = opt_.height;
     base_.paths = opt_.basePaths;
     base_.seed = opt_.seed;
+    if (opt_.shadowRes) base_.shadowResolution = *opt_.shadowRes;
+    if (opt_.clamp) base_.clamp = *opt_.clamp;
+    if (opt_.interleave) base_.interleave = *opt_.interleave;
+    if (opt_.batch) base_.vplsPerBatch = *opt_.batch;
 
     ReferenceSettings rs;
     rs.width = base_.width, rs.height = base_.height;

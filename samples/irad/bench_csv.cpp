@@ -9,12 +9,14 @@
 #include <map>
 #include <sstream>
 
+#include "irad/renderer.h"
+
 namespace irad::cli {
 
 const char* kBenchCsvHeader =
     "kind,factor,scene,scene_hash,sampler,paths,spp,width,height,shadow_res,clamp,max_bounces,seed,vpls,levels,"
     "walk_s,shadow_s,shading_s,resolve_s,total_s,relRMSE,relRMSE_lit,relMSE,mean_ratio_r,mean_ratio_g,mean_ratio_b,"
-    "mean_ratio_lit_r,mean_ratio_lit_g,mean_ratio_lit_b,relRMSE_lit_vs_base,ref_spp,interleave";
+    "mean_ratio_lit_r,mean_ratio_lit_g,mean_ratio_lit_b,relRMSE_lit_vs_base,ref_spp,interleave,batch";
 
 namespace {
 
@@ -66,6 +68,7 @@ std::string csvLine(const BenchRow& r) {
     s += "," + (r.relRmseLitVsBase ? num(*r.relRmseLitVsBase) : std::string());
     s += "," + std::to_string(r.refSpp);
     s += "," + std::to_string(r.interleave);
+    s += "," + std::to_string(r.batch);
     return s;
 }
 
@@ -127,7 +130,8 @@ Result<std::vector<BenchRow>> readBenchCsv(const std::string& path) {
         };
         BenchRow r;
         double paths = 0, spp = 0, width = 0, height = 0, shadowRes = 0, maxBounces = -1, seed = 0, vpls = 0,
-               levels = 0, refSpp = 0, vsBase = NAN, interleave = 1;
+               levels = 0, refSpp = 0, vsBase = NAN, interleave = 1,
+               batch = RenderSettings{}.vplsPerBatch;
         text("kind", r.kind);
         text("factor", r.factor);
         text("scene", r.scene);
@@ -160,10 +164,13 @@ Result<std::vector<BenchRow>> readBenchCsv(const std::string& path) {
         number("relRMSE_lit_vs_base", vsBase, false);
         number("ref_spp", refSpp, false);
         number("interleave", interleave, false);
+        number("batch", batch, false);
         if (problem.empty() && (paths < 0 || width < 1 || height < 1 || shadowRes < 0))
             problem = "negative count or empty image size";
         if (problem.empty() && !(interleave >= 1 && interleave <= 4 && interleave == std::floor(interleave)))
             problem = "column 'interleave': expected 1 .. 4";
+        if (problem.empty() && !(batch >= 1 && batch <= 4096 && batch == std::floor(batch)))
+            problem = "column 'batch': expected 1 .. 4096";
         if (!problem.empty()) return Status::failure(path + ":" + std::to_string(lineNo) + ": " + problem);
         r.paths = uint64_t(paths);
         r.spp = uint64_t(spp);
@@ -176,6 +183,7 @@ Result<std::vector<BenchRow>> readBenchCsv(const std::string& path) {
         r.levels = int(levels);
         r.refSpp = uint64_t(refSpp);
         r.interleave = uint32_t(interleave);
+        r.batch = uint32_t(batch);
         if (!std::isnan(vsBase)) r.relRmseLitVsBase = vsBase;
         rows.push_back(r);
     }
@@ -215,6 +223,7 @@ std::string describeSettings(const BenchRow& r) {
     if (r.maxBounces >= 0) s << " max-bounces " << r.maxBounces;
     if (r.seed != 0) s << " seed " << r.seed;
     if (r.interleave > 1) s << " interleave " << r.interleave;
+    if (r.batch != RenderSettings{}.vplsPerBatch) s << " batch " << r.batch;
     s << " at " << r.width << "x" << r.height;
     return s.str();
 }
@@ -226,6 +235,7 @@ std::string renderOptions(const BenchRow& r) {
     if (r.maxBounces >= 0) s << " --max-bounces " << r.maxBounces;
     if (r.seed != 0) s << " --seed " << r.seed;
     if (r.interleave > 1) s << " --interleave " << r.interleave;
+    if (r.batch != RenderSettings{}.vplsPerBatch) s << " --batch " << r.batch;
     return s.str();
 }
 

@@ -26,6 +26,7 @@
 //                    this factor alone makes, free of the reference's noise
 //   ref_spp          samples per pixel of the converged reference
 //   interleave       --interleave tile side T (1: off; 1 when a CSV has no such column)
+//   batch            --batch, VPLs a pass (the default, 32, when a CSV has no such column)
 #pragma once
 
 #include <cstdint>
@@ -51,6 +52,7 @@ struct BenchRow {
     std::optional<double> relRmseLitVsBase;
     uint64_t refSpp = 0;
     uint32_t interleave = 1;
+    uint32_t batch = 32;
 };
 
 extern const char* kBenchCsvHeader;

@@ -48,8 +48,8 @@ const char* kRenderUsage =
     "  --batch K           VPLs shaded per pass (default 32; raised when it would take more than\n"
     "                      4096 passes, which float32 accumulation could not sum to 1e-4)\n"
     "  --target-error E    use the cheapest measured setting with relRMSE_lit <= E from a bench CSV:\n"
-    "                      it sets --paths, --sampler, --shadow-res, --clamp and --interleave (do not\n"
-    "                      give them);\n"
+    "                      it sets --paths, --sampler, --shadow-res, --clamp, --interleave and\n"
+    "                      --batch (do not give them);\n"
     "                      rows at this image size are used, else those of the CSV's largest size\n"
     "  --bench-csv FILE    the CSV for --target-error (default: the CSV of the latest 'irad bench'\n"
     "                      of this scene, kept in the cache directory; see 'irad bench --help')\n"
@@ -94,6 +94,9 @@ const char* kBenchUsage =
     "  --clamp-values LIST   (default 0.01,0.03,0.1,0.3, less the default; 0 (off) is added to the\n"
     "                        list when the default clamps; none: skip)\n"
     "  --interleave-values LIST  --interleave tile sides T, 1..4 (default 2,4; 'none': no sweep)\n"
+    "  --shadow-res R --clamp C --interleave T --batch B\n"
+    "                        the base settings that the series and sweeps start from (default: the\n"
+    "                        renderer's defaults), e.g. the fast 512^2 settings of the README\n"
     "  --sizes LIST          divisors d of the base size, compared against the reference box-filtered\n"
     "                        down by d (default 2,4; none)\n"
     "  --ref-spp S           samples per pixel of the converged reference (default 2048)\n"
@@ -140,7 +143,7 @@ std::string parseRender(const std::vector<std::string>& args, RenderOptions& out
         {"--max-vpls", [&](const std::string& v) { return integerOption("--max-vpls", 1, 1000000000, [&](long long x) { s.maxVpls = uint64_t(x); }, v); }},
         {"--shadow-res", chosen("--shadow-res", [&](const std::string& v) { return integerOption("--shadow-res", 4, 16384, [&](long long x) { s.shadowResolution = uint32_t(x); }, v); })},
         {"--camera", [&](const std::string& v) { return integerOption("--camera", 0, 1000000, [&](long long x) { s.camera = int(x); }, v); }},
-        {"--batch", [&](const std::string& v) { return integerOption("--batch", 1, 4096, [&](long long x) { s.vplsPerBatch = uint32_t(x); }, v); }},
+        {"--batch", chosen("--batch", [&](const std::string& v) { return integerOption("--batch", 1, 4096, [&](long long x) { s.vplsPerBatch = uint32_t(x); }, v); })},
         {"--interleave", chosen("--interleave", [&](const std::string& v) { return integerOption("--interleave", 1, 4, [&](long long x) { s.interleave = uint32_t(x); }, v); })},
         {"--clamp", chosen("--clamp", [&](const std::string& v) {
              if (!parseFloat(v, s.clamp) || s.clamp < 0) return "--clamp expects a number >= 0, got '" + v + "'";
@@ -281,6 +284,15 @@ std::string parseBench(const std::vector<std::string>& args, BenchOptions& out, 
         {"--clamp-values", [&](const std::string& v) { return listOption("--clamp-values", v, out.clampValues, clampItem); }},
         {"--sizes", [&](const std::string& v) { return listOption("--sizes", v, out.sizeDivisors, uintItem(2, 4096)); }},
         {"--interleave-values", [&](const std::string& v) { return listOption("--interleave-values", v, out.interleaveValues, uintItem(1, 4)); }},
+        {"--shadow-res", [&](const std::string& v) { return integerOption("--shadow-res", 4, 16384, [&](long long x) { out.shadowRes = uint32_t(x); }, v); }},
+        {"--interleave", [&](const std::string& v) { return integerOption("--interleave", 1, 4, [&](long long x) { out.interleave = uint32_t(x); }, v); }},
+        {"--batch", [&](const std::string& v) { return integerOption("--batch", 1, 4096, [&](long long x) { out.batch = uint32_t(x); }, v); }},
+        {"--clamp", [&](const std::string& v) {
+             float c;
+             if (!parseFloat(v, c) || c < 0) return "--clamp expects a number >= 0, got '" + v + "'";
+             out.clamp = c;
+             return std::string();
+         }},
         {"--ref-spp", [&](const std::string& v) { return integerOption("--ref-spp", 1, 1 << 24, [&](long long x) { out.refSpp = uint32_t(x); }, v); }},
         {"--pt-max-spp", [&](const std::string& v) { return integerOption("--pt-max-spp", 0, 1 << 24, [&](long long x) { out.ptMaxSpp = x; }, v); }},
         {"--repeat", [&](const std::string& v) { return integerOption("--repeat", 1, 100, [&](long long x) { out.repeat = int(x); }, v); }},

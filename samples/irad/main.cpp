@@ -84,11 +84,12 @@ Status applyTargetError(cli::RenderOptions& opt, const Scene& scene) {
     opt.settings.shadowResolution = r.shadowRes;
     opt.settings.clamp = float(r.clamp);
     opt.settings.interleave = r.interleave;
+    opt.settings.vplsPerBatch = r.batch;
     std::snprintf(buf, sizeof buf,
-                  "target-error %g: %s N=%llu shadow-res %u clamp %g interleave %u (measured relRMSE_lit %.4g in %.3g s "
+                  "target-error %g: %s N=%llu shadow-res %u clamp %g interleave %u batch %u (measured relRMSE_lit %.4g in %.3g s "
                   "at %ux%u; %s)",
                   *opt.targetError, r.sampler.c_str(), static_cast<unsigned long long>(r.paths), r.shadowRes, r.clamp,
-                  r.interleave, r.relRmseLit, r.totalS, r.width, r.height, csv.c_str());
+                  r.interleave, r.batch, r.relRmseLit, r.totalS, r.width, r.height, csv.c_str());
     std::fprintf(stderr, "%s\n", buf);
     if (r.width != opt.settings.width || r.height != opt.settings.height)
         std::fprintf(stderr, "target-error: measured at %ux%u, not at this image's %ux%u; the error here may differ\n",

@@ -5,6 +5,8 @@
 # time). Prints one markdown row per N; the first row reaching relRMSE_lit <= 0.10 is the figure.
 #
 #   tests/extremes/time_to_error.sh [BUILD_DIR] [N ...]     (default build/, N = 256 ... 4096)
+#   IRAD_RENDER_FLAGS="--interleave 4 --shadow-res 128" tests/extremes/time_to_error.sh ...
+#                                                            (more render flags for every row)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 irad=${1:-build}/bin/irad
@@ -18,7 +20,8 @@ echo "| N | VPLs | process s | render s | relRMSE | relRMSE_lit | lit mean ratio
 echo "|---|---|---|---|---|---|---|"
 for n in "${counts[@]}"; do
   start=$(date +%s.%N)
-  log=$("$irad" render --paths "$n" -o "$out/image.exr" 2>&1)
+  # shellcheck disable=SC2086  # the extra flags are meant to split into words
+  log=$("$irad" render --paths "$n" ${IRAD_RENDER_FLAGS:-} -o "$out/image.exr" 2>&1)
   end=$(date +%s.%N)
   "$irad" compare "$out/image.exr" "$out/ref.exr" > "$out/cmp"
   printf '| %s | %s | %.2f | %s | %s | %s | %s |\n' "$n" "$(sed -n 's/^VPLs: \([0-9]*\).*/\1/p' <<<"$log")" \
