@@ -481,7 +481,7 @@ void Bench::plot(const std::string& path) {
                   std::to_string(base_.height);
     std::string tuned;
     if (base_.interleave > 1) tuned += fmt(", interleave %u", base_.interleave);
-    if (base_.vplsPerBatch > 0) tuned += fmt(", batch %u", base_.vplsPerBatch);
+    if (base_.vplsPerBatch != RenderSettings{}.vplsPerBatch) tuned += fmt(", batch %u", base_.vplsPerBatch);
     chart.notes.push_back(fmt("%s, %u cores; reference %u spp; irad: shadow-res %u, clamp %g%s; labels: N, spp",
                               device_.c_str(), std::thread::hardware_concurrency(), opt_.refSpp, base_.shadowResolution,
                               double(base_.clamp), tuned.c_str()));

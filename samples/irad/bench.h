@@ -24,9 +24,9 @@ struct BenchOptions {
     uint32_t basePaths = RenderSettings{}.paths;  // N of the one-factor sweeps
     uint32_t floorPaths = 1024;                   // also run them at this N (0: no)
     std::vector<uint32_t> shadowResValues{32, 64, 128, 512, 1024};
-    std::vector<float> clampValues{0.01f, 0.03f, 0.1f, 0.3f};  // 0 (off) is added to a non-empty list when the default clamps
+    std::vector<float> clampValues{0.01f, 0.03f, 0.1f, 0.3f};  // 0 (off) is added to a non-empty list when the base clamps
     std::vector<uint32_t> sizeDivisors{2, 4};  // image sizes base/d
-    std::vector<uint32_t> interleaveValues{2, 4};  // --interleave tile sides (the base has 1)
+    std::vector<uint32_t> interleaveValues{2, 4};  // --interleave tile sides (the base's own is skipped)
     // The base settings every series and sweep starts from (unset: the renderer's defaults).
     std::optional<uint32_t> shadowRes, interleave, batch;
     std::optional<float> clamp;

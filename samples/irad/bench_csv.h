@@ -34,6 +34,7 @@
 #include <string>
 #include <vector>
 
+#include "irad/renderer.h"
 #include "irad/result.h"
 
 namespace irad::cli {
@@ -52,7 +53,7 @@ struct BenchRow {
     std::optional<double> relRmseLitVsBase;
     uint64_t refSpp = 0;
     uint32_t interleave = 1;
-    uint32_t batch = 32;
+    uint32_t batch = RenderSettings{}.vplsPerBatch;
 };
 
 extern const char* kBenchCsvHeader;

@@ -223,12 +223,6 @@ glm::vec3 SceneGeometry::meanEmissionOf(int material) const {
     return le;
 }
 
-void SceneGeometry::worldTriangle(int instance, int primitive, uint32_t triangle, glm::vec3 corners[3]) const {
-    const PreparedInstance& inst = instances_[instance];
-    const PreparedPrimitive& p = meshes_[inst.mesh].primitives[primitive];
-    for (int k = 0; k < 3; ++k) corners[k] = glm::vec3(inst.toWorld * glm::vec4(p.positions[p.indices[3 * triangle + k]], 1.0f));
-}
-
 SurfacePoint SceneGeometry::surfacePoint(int instance, int primitive, uint32_t triangle, float u, float v) const {
     const PreparedInstance& inst = instances_[instance];
     const PreparedPrimitive& p = meshes_[inst.mesh].primitives[primitive];

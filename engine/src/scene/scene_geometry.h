@@ -81,8 +81,6 @@ public:
     // The surface point on triangle `triangle` of (instance, primitive) at Embree's
     // barycentrics (u, v): p = (1-u-v) p0 + u p1 + v p2.
     SurfacePoint surfacePoint(int instance, int primitive, uint32_t triangle, float u, float v) const;
-    // The triangle's corners in world space.
-    void worldTriangle(int instance, int primitive, uint32_t triangle, glm::vec3 corners[3]) const;
 
 private:
     void prepareMaterials();

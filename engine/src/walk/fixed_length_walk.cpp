@@ -21,7 +21,7 @@ struct Slots {
 };
 
 // Path i of the generation (sequence index first + i); the same steps as the quasi-random
-// walk's tracePath, with every level holding all M paths.
+// walk (Walk::startPaths, Walk::reflect), one path at a time, with every level holding all M.
 uint64_t tracePath(uint64_t i, const FixedWalkSettings& s, const SceneGeometry& geometry, const RayScene& rays,
                    const LightSampler& lights, const PointSet& points, Slots& slots) {
     const uint64_t x = s.firstPath + i;

@@ -81,11 +81,10 @@ double spotSolidAngle(float cosInner, float cosOuter) {
 
 }  // namespace
 
-double edgeMargin(glm::vec3 p0, glm::vec3 p1, glm::vec3 p2, float sceneRadius) {
-    glm::dvec3 a(p0), b(p1), c(p2);
-    double twiceArea = glm::length(glm::cross(b - a, c - a));
-    double longest = std::max({glm::length(b - a), glm::length(c - b), glm::length(a - c)});
-    return edgeMargin(float(twiceArea), float(longest), sceneRadius);
+float edgeMargin(glm::vec3 p0, glm::vec3 p1, glm::vec3 p2, float sceneRadius) {
+    glm::vec3 e1 = p1 - p0, e2 = p2 - p0, e3 = p2 - p1;
+    float longest = std::sqrt(std::max({glm::dot(e1, e1), glm::dot(e2, e2), glm::dot(e3, e3)}));
+    return edgeMargin(glm::length(glm::cross(e1, e2)), longest, sceneRadius);
 }
 
 float edgeMargin(float twiceArea, float longestEdge, float sceneRadius) {

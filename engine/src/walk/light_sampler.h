@@ -86,7 +86,7 @@ inline constexpr double kEdgeInset = 1e-5;
 inline constexpr double kEdgeDistance = 2e-5;
 inline constexpr double kMaxEdgeInset = 1e-2;
 // The margin for the triangle p0 p1 p2 (world space).
-double edgeMargin(glm::vec3 p0, glm::vec3 p1, glm::vec3 p2, float sceneRadius);
+float edgeMargin(glm::vec3 p0, glm::vec3 p1, glm::vec3 p2, float sceneRadius);
 // The same from the triangle's doubled area and its longest edge, where the caller has them.
 float edgeMargin(float twiceArea, float longestEdge, float sceneRadius);
 // Maps Embree barycentrics (u, v) onto the triangle shrunk by `margin` about its centroid.

@@ -99,7 +99,9 @@ struct Walk {
         live.count = 0;
         for (uint64_t k = 0; k < n; ++k) {
             const uint64_t i = begin + k;
-            const LightSample light = lights.sampleLight(u0[k], u1[k]);
+            // Hammersley: level 0 from its own point; the light sample only for paths going on.
+            LightSample light;
+            if (shared || k < going) light = lights.sampleLight(u0[k], u1[k]);
             LightPositionSample direct;
             if (!shared) {
                 std::array<double, 2> d = points.directLightSample(i);

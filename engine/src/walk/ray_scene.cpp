@@ -20,6 +20,7 @@ struct RayScene::Impl {
     // copy it is (meshes of one instance in a static scene).
     std::vector<std::pair<int, int>> worldCopies;
     bool movable = false;
+    bool packets = false;  // rtcIntersect8 native (Embree built with packets, on an AVX machine)
     std::string error;
 
     // The hit in irad's terms: instance and primitive, through worldCopies for copied meshes.
@@ -41,7 +42,8 @@ struct RayScene::Impl {
         if (top) rtcReleaseScene(top);
         for (RTCScene s : movedCopies)
             if (s) rtcReleaseScene(s);
-        for (RTCScene s : meshScenes) rtcReleaseScene(s);
+        for (RTCScene s : meshScenes)
+            if (s) rtcReleaseScene(s);
         if (device) rtcReleaseDevice(device);
     }
 };
@@ -83,8 +85,19 @@ Result<std::unique_ptr<RayScene>> RayScene::build(const SceneGeometry& geometry,
     impl->device = rtcNewDevice(nullptr);
     if (!impl->device) return Status::failure("Embree: could not create a device");
     rtcSetDeviceErrorFunction(impl->device, recordEmbreeError, impl.get());
+    impl->packets = rtcGetDeviceProperty(impl->device, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED) != 0;
 
-    for (const PreparedMesh& mesh : geometry.meshes()) {
+    const auto& instances = geometry.instances();
+    std::vector<int> users(geometry.meshes().size(), 0);
+    for (const PreparedInstance& inst : instances) users[size_t(inst.mesh)]++;
+    // A mesh copied into the top level (static, one instance) needs no scene of its own.
+    auto copiedToTop = [&](int mesh) { return !impl->movable && users[size_t(mesh)] == 1; };
+    for (size_t m = 0; m < geometry.meshes().size(); ++m) {
+        if (copiedToTop(int(m))) {
+            impl->meshScenes.push_back(nullptr);
+            continue;
+        }
+        const PreparedMesh& mesh = geometry.meshes()[m];
         RTCScene scene = rtcNewScene(impl->device);
         for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
             if (mesh.primitives[pi].triangleCount() == 0) continue;
@@ -96,12 +109,9 @@ Result<std::unique_ptr<RayScene>> RayScene::build(const SceneGeometry& geometry,
         impl->meshScenes.push_back(scene);
     }
     impl->top = rtcNewScene(impl->device);
-    const auto& instances = geometry.instances();
     impl->firstCopyID = unsigned(instances.size());
-    std::vector<int> users(geometry.meshes().size(), 0);
-    for (const PreparedInstance& inst : instances) users[size_t(inst.mesh)]++;
     for (size_t i = 0; i < instances.size(); ++i) {
-        if (!impl->movable && users[size_t(instances[i].mesh)] == 1) {
+        if (copiedToTop(instances[i].mesh)) {
             const PreparedMesh& mesh = geometry.meshes()[instances[i].mesh];
             for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
                 if (mesh.primitives[pi].triangleCount() == 0) continue;
@@ -210,6 +220,10 @@ RayHit RayScene::intersect(glm::vec3 origin, glm::vec3 direction, float tMax) co
 }
 
 void RayScene::intersect(const glm::vec3* origins, const glm::vec3* directions, size_t count, RayHit* hits) const {
+    if (!impl_->packets) {  // built without packets, rtcIntersect8 is an error; emulated, no faster
+        for (size_t k = 0; k < count; ++k) hits[k] = intersect(origins[k], directions[k]);
+        return;
+    }
     constexpr size_t kWidth = 8;
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);

@@ -1,6 +1,8 @@
 // Ray queries against the scene, with Embree hidden behind this small non-copyable class
 // (Mitsuba 3's pattern): no Embree header leaks out of ray_scene.cpp. A mesh used by several
-// instances is one Embree scene, placed by one instance geometry per irad::Instance.
+// instances (or by any instance of a Movable scene) is one Embree scene, placed by one instance
+// geometry per irad::Instance; in a Static scene a mesh of one instance is copied into the top
+// level in world space.
 #pragma once
 
 #include <glm/glm.hpp>

@@ -1,7 +1,7 @@
 // What the paths of both walks (Keller's quasi-random walk, the fixed-length walk of dynamic
-// scenes) share outside their inner loops: the first ray off the light, and the two small
-// helpers the loops use. (The loops themselves stay in each walk: sharing their reflection step
-// as a function measured 2.5 % slower on irad_bench_floor's walk case.)
+// scenes) share besides walkHitPoint (quasi_random_walk.h): the first ray off the light, and
+// the two small helpers of their reflection steps. The steps themselves stay in each walk: the
+// quasi-random walk takes a chunk of paths a level at a time, the fixed-length walk one path.
 #pragma once
 
 #include <algorithm>
