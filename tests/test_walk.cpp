@@ -5,10 +5,12 @@
 #include <cmath>
 
 #include "lights/vpl_schedule.h"
+#include "sampling/point_set.h"
 #include "scene/scene_geometry.h"
 #include "walk/light_sampler.h"
 #include "walk/quasi_random_walk.h"
 #include "walk/ray_scene.h"
+#include "walk/walk_step.h"
 
 using namespace irad;
 
@@ -130,6 +132,74 @@ TEST(QuasiRandomWalk, DeterministicAcrossThreadCounts) {
     for (size_t i = 0; i < one.vpls.size(); ++i) {
         EXPECT_EQ(one.vpls[i].position, two.vpls[i].position);
         EXPECT_EQ(one.vpls[i].power, two.vpls[i].power);
+    }
+}
+
+// Keller's walk one path at a time, as the definition reads (SPEC §2): the chunked, packet-traced
+// walk must leave the same VPLs, level by level and path by path.
+std::vector<Vpl> pathByPathWalk(const WalkFixture& f, const WalkSettings& ws, const WalkSchedule& schedule) {
+    const auto& nj = schedule.pathsAtLevel;
+    std::unique_ptr<PointSet> points = makePointSet(ws.sampler, ws.paths, ws.seed);
+    std::vector<std::vector<Vpl>> levels(nj.size());
+    for (uint64_t i = 0; i < ws.paths; ++i) {
+        std::array<double, 2> direct = points->directLightSample(i);
+        LightPositionSample onLight = f.lights.samplePosition(direct[0], direct[1]);
+        if (onLight.onArea && hasEnergy(onLight.vpl.power)) {
+            onLight.vpl.power /= float(nj[0]);
+            levels[0].push_back(onLight.vpl);
+        }
+        if (nj.size() < 2 || i >= nj[1]) continue;
+        PathStart start = f.lights.samplePath(points->sample(i, 0), points->sample(i, 1), points->sample(i, 2),
+                                              points->sample(i, 3));
+        if (!start.valid) continue;
+        WalkRay ray = firstRay(start, f.geometry.radius());
+        glm::vec3 beta = start.throughput;
+        for (size_t j = 1; j < nj.size() && i < nj[j]; ++j) {
+            RayHit hit = f.rays->intersect(ray.origin, ray.direction);
+            if (!hit.hit) break;
+            SurfacePoint sp = walkHitPoint(f.geometry, hit, ray.direction);
+            glm::vec3 rho = f.geometry.albedo(sp.material, sp.uv);
+            if (!hasEnergy(rho)) break;
+            Vpl v;
+            v.level = uint32_t(j);
+            v.position = sp.position;
+            v.normal = sp.shadingNormal;
+            v.power = beta * rho * (kInvPi / float(nj[j]));
+            levels[j].push_back(v);
+            beta *= rho;
+            ray.direction = aboveSurface(cosineDirection(sp.shadingNormal, points->sample(i, uint32_t(2 * j + 2)),
+                                                         points->sample(i, uint32_t(2 * j + 3))),
+                                         sp.geometricNormal);
+            ray.origin = offsetRayOrigin(sp.position, sp.geometricNormal, ray.direction, f.geometry.radius());
+        }
+    }
+    std::vector<Vpl> all;
+    for (const auto& level : levels) all.insert(all.end(), level.begin(), level.end());
+    return all;
+}
+
+// Over several chunks of paths and every sampler (Hammersley's own level 0 included). Packets
+// and single rays may round a hit's t and barycentrics differently, hence the 1e-5 tolerance.
+TEST(QuasiRandomWalk, ChunkedWalkLeavesThePathByPathVpls) {
+    WalkFixture f(cornellBox());
+    for (SamplerKind kind : {SamplerKind::Halton, SamplerKind::Hammersley, SamplerKind::Scrambled, SamplerKind::Random}) {
+        WalkSettings ws;
+        ws.paths = 700;  // three chunks, the last one partial
+        ws.sampler = kind;
+        ws.seed = 3;
+        WalkResult walk = quasiRandomWalk(f.geometry, *f.rays, f.lights, ws);
+        std::vector<Vpl> expected = pathByPathWalk(f, ws, walk.schedule);
+        ASSERT_EQ(walk.vpls.size(), expected.size()) << samplerName(kind);
+        for (size_t k = 0; k < expected.size(); ++k) {
+            const Vpl &a = walk.vpls[k], &b = expected[k];
+            ASSERT_EQ(a.level, b.level) << samplerName(kind) << " VPL " << k;
+            for (int c = 0; c < 3; ++c) {
+                ASSERT_NEAR(a.position[c], b.position[c], 1e-5f) << samplerName(kind) << " VPL " << k;
+                ASSERT_NEAR(a.normal[c], b.normal[c], 1e-5f) << samplerName(kind) << " VPL " << k;
+                ASSERT_NEAR(a.power[c], b.power[c], 1e-5f * std::max(1.0f, std::abs(b.power[c])))
+                    << samplerName(kind) << " VPL " << k;
+            }
+        }
     }
 }
 
