@@ -23,8 +23,12 @@ struct RayScene::Impl {
     bool packets = false;  // rtcIntersect8 native (Embree built with packets, on an AVX machine)
     std::string error;
 
-    // The hit in irad's terms: instance and primitive, through worldCopies for copied meshes.
-    void identify(unsigned geomID, unsigned instID, RayHit& hit) const {
+    // Embree's hit in irad's terms: instance and primitive, through worldCopies for copied
+    // meshes.
+    RayHit hitAt(unsigned geomID, unsigned instID, unsigned primID, float t, float u, float v) const {
+        RayHit hit;
+        hit.hit = true;
+        hit.t = t;
         if (instID != RTC_INVALID_GEOMETRY_ID) {
             hit.instance = int(instID);
             hit.primitive = int(geomID);
@@ -33,6 +37,10 @@ struct RayScene::Impl {
             hit.instance = owner.first;
             hit.primitive = owner.second;
         }
+        hit.triangle = primID;
+        hit.u = u;
+        hit.v = v;
+        return hit;
     }
     // Instances keep their index as geometry ID; the copies are numbered after them (Embree
     // keeps a table as long as the largest ID).
@@ -72,6 +80,27 @@ static RTCGeometry triangleGeometry(RTCDevice device, const PreparedPrimitive& p
     return geom;
 }
 
+// Attaches the mesh's primitives that have triangles to `scene`, transformed, primitive pi with
+// geometry ID id(pi).
+template <class Id>
+static void attachPrimitives(RTCDevice device, RTCScene scene, const PreparedMesh& mesh, const glm::mat4& transform,
+                             Id id) {
+    for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
+        if (mesh.primitives[pi].triangleCount() == 0) continue;
+        RTCGeometry geom = triangleGeometry(device, mesh.primitives[pi], transform);
+        rtcAttachGeometryByID(scene, geom, id(pi));
+        rtcReleaseGeometry(geom);
+    }
+}
+
+// A committed scene of the mesh, transformed; a hit's geometry ID is its primitive.
+static RTCScene meshScene(RTCDevice device, const PreparedMesh& mesh, const glm::mat4& transform = glm::mat4(1.0f)) {
+    RTCScene scene = rtcNewScene(device);
+    attachPrimitives(device, scene, mesh, transform, [](size_t pi) { return unsigned(pi); });
+    rtcCommitScene(scene);
+    return scene;
+}
+
 // Whether a linear map is too close to singular to invert in float: the volume it gives the
 // unit cube, relative to the product of its columns' lengths (1 for orthogonal columns).
 static bool isSingular(const glm::mat3& m) {
@@ -97,29 +126,17 @@ Result<std::unique_ptr<RayScene>> RayScene::build(const SceneGeometry& geometry,
             impl->meshScenes.push_back(nullptr);
             continue;
         }
-        const PreparedMesh& mesh = geometry.meshes()[m];
-        RTCScene scene = rtcNewScene(impl->device);
-        for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
-            if (mesh.primitives[pi].triangleCount() == 0) continue;
-            RTCGeometry geom = triangleGeometry(impl->device, mesh.primitives[pi]);
-            rtcAttachGeometryByID(scene, geom, unsigned(pi));
-            rtcReleaseGeometry(geom);
-        }
-        rtcCommitScene(scene);
-        impl->meshScenes.push_back(scene);
+        impl->meshScenes.push_back(meshScene(impl->device, geometry.meshes()[m]));
     }
     impl->top = rtcNewScene(impl->device);
     impl->firstCopyID = unsigned(instances.size());
     for (size_t i = 0; i < instances.size(); ++i) {
         if (copiedToTop(instances[i].mesh)) {
-            const PreparedMesh& mesh = geometry.meshes()[instances[i].mesh];
-            for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
-                if (mesh.primitives[pi].triangleCount() == 0) continue;
-                RTCGeometry geom = triangleGeometry(impl->device, mesh.primitives[pi], instances[i].toWorld);
-                rtcAttachGeometryByID(impl->top, geom, impl->firstCopyID + unsigned(impl->worldCopies.size()));
-                rtcReleaseGeometry(geom);
-                impl->worldCopies.emplace_back(int(i), int(pi));
-            }
+            attachPrimitives(impl->device, impl->top, geometry.meshes()[instances[i].mesh], instances[i].toWorld,
+                             [&](size_t pi) {
+                                 impl->worldCopies.emplace_back(int(i), int(pi));
+                                 return impl->firstCopyID + unsigned(impl->worldCopies.size() - 1);
+                             });
             continue;
         }
         RTCGeometry inst = rtcNewGeometry(impl->device, RTC_GEOMETRY_TYPE_INSTANCE);
@@ -129,15 +146,7 @@ Result<std::unique_ptr<RayScene>> RayScene::build(const SceneGeometry& geometry,
             // Embree transforms rays into an instance's space with the inverse transform,
             // which a flattening (zero-scale) transform lacks: such an instance gets its own
             // copy of the mesh in world space, placed with the identity. Primitive ids stay.
-            placed = rtcNewScene(impl->device);
-            const PreparedMesh& mesh = geometry.meshes()[instances[i].mesh];
-            for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
-                if (mesh.primitives[pi].triangleCount() == 0) continue;
-                RTCGeometry geom = triangleGeometry(impl->device, mesh.primitives[pi], toWorld);
-                rtcAttachGeometryByID(placed, geom, unsigned(pi));
-                rtcReleaseGeometry(geom);
-            }
-            rtcCommitScene(placed);
+            placed = meshScene(impl->device, geometry.meshes()[instances[i].mesh], toWorld);
             impl->meshScenes.push_back(placed);
             toWorld = glm::mat4(1.0f);
         }
@@ -166,15 +175,7 @@ Status RayScene::updateInstanceTransforms(const SceneGeometry& geometry, const s
         RTCScene copy = nullptr;
         if (isSingular(glm::mat3(toWorld))) {
             // As in build(): a flattening transform has no inverse for Embree to use.
-            placed = copy = rtcNewScene(impl_->device);
-            const PreparedMesh& mesh = geometry.meshes()[instances[i].mesh];
-            for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
-                if (mesh.primitives[pi].triangleCount() == 0) continue;
-                RTCGeometry geom = triangleGeometry(impl_->device, mesh.primitives[pi], toWorld);
-                rtcAttachGeometryByID(placed, geom, unsigned(pi));
-                rtcReleaseGeometry(geom);
-            }
-            rtcCommitScene(placed);
+            placed = copy = meshScene(impl_->device, geometry.meshes()[instances[i].mesh], toWorld);
             toWorld = glm::mat4(1.0f);
         }
         rtcSetGeometryInstancedScene(inst, placed);  // the instance holds its own reference
@@ -208,15 +209,8 @@ RayHit RayScene::intersect(glm::vec3 origin, glm::vec3 direction, float tMax) co
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(impl_->top, &context, &rh);
-    RayHit hit;
-    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return hit;
-    hit.hit = true;
-    hit.t = rh.ray.tfar;
-    impl_->identify(rh.hit.geomID, rh.hit.instID[0], hit);
-    hit.triangle = rh.hit.primID;
-    hit.u = rh.hit.u;
-    hit.v = rh.hit.v;
-    return hit;
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return RayHit{};
+    return impl_->hitAt(rh.hit.geomID, rh.hit.instID[0], rh.hit.primID, rh.ray.tfar, rh.hit.u, rh.hit.v);
 }
 
 void RayScene::intersect(const glm::vec3* origins, const glm::vec3* directions, size_t count, RayHit* hits) const {
@@ -250,17 +244,11 @@ void RayScene::intersect(const glm::vec3* origins, const glm::vec3* directions, 
             rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
         }
         rtcIntersect8(valid, impl_->top, &context, &rh);
-        for (size_t k = 0; k < n; ++k) {
-            RayHit& hit = hits[first + k];
-            hit = RayHit{};
-            if (rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;
-            hit.hit = true;
-            hit.t = rh.ray.tfar[k];
-            impl_->identify(rh.hit.geomID[k], rh.hit.instID[0][k], hit);
-            hit.triangle = rh.hit.primID[k];
-            hit.u = rh.hit.u[k];
-            hit.v = rh.hit.v[k];
-        }
+        for (size_t k = 0; k < n; ++k)
+            hits[first + k] = rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID
+                                  ? RayHit{}
+                                  : impl_->hitAt(rh.hit.geomID[k], rh.hit.instID[0][k], rh.hit.primID[k],
+                                                 rh.ray.tfar[k], rh.hit.u[k], rh.hit.v[k]);
     }
 }
 
