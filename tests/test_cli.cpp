@@ -15,11 +15,9 @@ using irad::test::runIrad;
 using irad::test::fileExists;
 using irad::test::lastLine;
 using irad::test::runCommand;
+using irad::test::kQuickRender;
 
 namespace {
-
-// A small, quick render of the built-in box.
-const char* kSmall = "--width 24 --height 24 --paths 16 --shadow-res 16";
 
 // A failure leaves exactly one line starting "irad: " and mentioning every fragment given.
 void expectFailure(const std::string& args, std::initializer_list<const char*> fragments, int code = 1) {
@@ -37,7 +35,7 @@ TEST(Cli, RenderWritesExrAndPng) {
     std::string exr = outputPath("cli_cornell.exr"), png = outputPath("cli_cornell.png");
     std::remove(exr.c_str());
     std::remove(png.c_str());
-    CommandResult r = runIrad(std::string("render ") + kSmall + " -o " + exr + " --png " + png);
+    CommandResult r = runIrad(std::string("render ") + kQuickRender + " -o " + exr + " --png " + png);
     ASSERT_EQ(r.exitCode, 0) << r.output;
     EXPECT_TRUE(fileExists(exr));
     EXPECT_TRUE(fileExists(png));
@@ -48,7 +46,7 @@ TEST(Cli, RenderWritesExrAndPng) {
 
 TEST(Cli, CompareOfAnImageWithItselfIsZero) {
     std::string exr = outputPath("cli_self.exr");
-    ASSERT_EQ(runIrad(std::string("render ") + kSmall + " -o " + exr).exitCode, 0);
+    ASSERT_EQ(runIrad(std::string("render ") + kQuickRender + " -o " + exr).exitCode, 0);
     CommandResult r = runIrad("compare " + exr + " " + exr);
     ASSERT_EQ(r.exitCode, 0) << r.output;
     EXPECT_EQ(r.output.rfind("relRMSE 0\n", 0), 0u) << r.output;
@@ -94,14 +92,14 @@ TEST(Cli, NoVulkanDevice) {
     std::string out = outputPath("cli_nodevice.exr");
     std::remove(out.c_str());
     CommandResult r = runCommand("VK_ICD_FILENAMES=/nonexistent/icd.json VK_DRIVER_FILES=/nonexistent/icd.json " +
-                                 iradBinary() + " render " + kSmall + " -o " + out);
+                                 iradBinary() + " render " + kQuickRender + " -o " + out);
     EXPECT_EQ(r.exitCode, 1) << r.output;
     EXPECT_NE(lastLine(r.output).find("Vulkan"), std::string::npos) << r.output;
     EXPECT_FALSE(fileExists(out));
 }
 
 TEST(Cli, UnwritableOutputLeavesNothing) {
-    CommandResult r = runIrad(std::string("render ") + kSmall + " -o /nonexistent/dir/out.exr");
+    CommandResult r = runIrad(std::string("render ") + kQuickRender + " -o /nonexistent/dir/out.exr");
     EXPECT_EQ(r.exitCode, 1) << r.output;
     EXPECT_NE(lastLine(r.output).find("/nonexistent/dir/out.exr"), std::string::npos) << r.output;
 }

@@ -16,12 +16,10 @@ using irad::test::iradBinary;
 using irad::test::outputPath;
 using irad::test::runIrad;
 using irad::test::runCommand;
+using irad::test::contains;
+using irad::test::kQuickRender;
 
 namespace {
-
-const char* kTiny = "--width 24 --height 24 --paths 16 --shadow-res 16";
-
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
 // Renders with `options` to a fresh file and reads it back.
 irad::Image renderWith(const std::string& options, const std::string& name, std::string* log = nullptr) {
@@ -68,21 +66,21 @@ TEST(CliOptions, BadChoicesAreUsageErrorsNamingTheValue) {
 // light placement is the plain walk: bit for bit the default render. view and auto say in the
 // log what they did (auto: which placement it chose, and from what fraction of the flux).
 TEST(CliOptions, VplPlacementIsPassedThroughAndLogged) {
-    irad::Image plain = renderWith(kTiny, "cli_options_plain.exr");
-    irad::Image light = renderWith(std::string(kTiny) + " --vpl-placement light", "cli_options_light.exr");
+    irad::Image plain = renderWith(kQuickRender, "cli_options_plain.exr");
+    irad::Image light = renderWith(std::string(kQuickRender) + " --vpl-placement light", "cli_options_light.exr");
     EXPECT_TRUE(sameRgba(plain, light));
     std::string log;
-    irad::Image view = renderWith(std::string(kTiny) + " --vpl-placement view", "cli_options_view.exr", &log);
+    irad::Image view = renderWith(std::string(kQuickRender) + " --vpl-placement view", "cli_options_view.exr", &log);
     EXPECT_TRUE(contains(log, "placement: view")) << log;
     EXPECT_FALSE(sameRgba(plain, view));
-    renderWith(std::string(kTiny) + " builtin:door --vpl-placement auto", "cli_options_door_auto.exr", &log);
+    renderWith(std::string(kQuickRender) + " builtin:door --vpl-placement auto", "cli_options_door_auto.exr", &log);
     EXPECT_TRUE(contains(log, "placement: auto chose view")) << log;
 }
 
 // The distance clamp is a different estimator (it also dims close grazing pairs) and says so.
 // --clamp 0.3 (d_min = 14 cm in the 55 cm box) so that the tiny render has pairs closer than d_min.
 TEST(CliOptions, ClampKindChangesTheClamp) {
-    std::string log, options = std::string(kTiny) + " --clamp 0.3";
+    std::string log, options = std::string(kQuickRender) + " --clamp 0.3";
     irad::Image geometry = renderWith(options, "cli_options_clamp_g.exr");
     irad::Image distance = renderWith(options + " --clamp-kind distance", "cli_options_clamp_d.exr", &log);
     EXPECT_TRUE(contains(log, "G = cos cos / max(d,")) << log;
@@ -93,16 +91,16 @@ TEST(CliOptions, ClampKindChangesTheClamp) {
 // bit for bit; test_clamp_compensation checks that the sum recovers the reference's mean.
 TEST(CliOptions, CompensationAddsWhatTheClampRemovedAndNothingWithoutClamp) {
     std::string log;
-    irad::Image clamped = renderWith(kTiny, "cli_options_clamped.exr");
-    irad::Image compensated = renderWith(std::string(kTiny) + " --compensate 4", "cli_options_comp.exr", &log);
+    irad::Image clamped = renderWith(kQuickRender, "cli_options_clamped.exr");
+    irad::Image compensated = renderWith(std::string(kQuickRender) + " --compensate 4", "cli_options_comp.exr", &log);
     EXPECT_TRUE(contains(log, "compensation: 4 gather paths per pixel")) << log;
     ASSERT_EQ(clamped.rgba.size(), compensated.rgba.size());
     for (size_t i = 0; i < clamped.rgba.size(); ++i)
         ASSERT_GE(compensated.rgba[i], clamped.rgba[i] * (1 - 1e-6f)) << "value " << i;
     EXPECT_GT(meanRgb(compensated), meanRgb(clamped));
-    irad::Image off = renderWith(std::string(kTiny) + " --clamp 0", "cli_options_off.exr");
+    irad::Image off = renderWith(std::string(kQuickRender) + " --clamp 0", "cli_options_off.exr");
     irad::Image offCompensated =
-        renderWith(std::string(kTiny) + " --clamp 0 --compensate 4", "cli_options_off_comp.exr", &log);
+        renderWith(std::string(kQuickRender) + " --clamp 0 --compensate 4", "cli_options_off_comp.exr", &log);
     EXPECT_TRUE(sameRgba(off, offCompensated));
 }
 

@@ -23,6 +23,9 @@
 namespace fs = std::filesystem;
 
 namespace irad {
+
+using test::contains;
+
 namespace {
 
 // A value unique to each pixel and channel, so that swapped axes or channels show.
@@ -66,9 +69,6 @@ std::string readBytes(const std::string& path) {
     return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
-bool contains(const std::string& text, const std::string& part) {
-    return text.find(part) != std::string::npos;
-}
 
 // Whether a temporary file of a write to `path` is still around.
 bool temporaryLeftBehind(const std::string& path) {

@@ -18,7 +18,11 @@ CommandResult runCommand(const std::string& commandLine);
 // Runs build/bin/irad with these arguments.
 CommandResult runIrad(const std::string& args);
 
+// A small, quick render of the built-in box: `irad render` options.
+inline constexpr const char* kQuickRender = "--width 24 --height 24 --paths 16 --shadow-res 16";
+
 bool fileExists(const std::string& path);
+inline bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 // The last line of a command's output, without its newline.
 std::string lastLine(const std::string& text);
 

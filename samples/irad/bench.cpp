@@ -514,13 +514,10 @@ int Bench::run() {
     sceneHash_ = hex64(sceneContentHash(scene_));
     if (!makeDirectories(opt_.outDir))
         return std::fprintf(stderr, "irad: %s: cannot create directory: %s\n", opt_.outDir.c_str(), std::strerror(errno)), 1;
+    base_ = opt_.base;
     base_.width = opt_.width, base_.height = opt_.height;
     base_.paths = opt_.basePaths;
     base_.seed = opt_.seed;
-    if (opt_.shadowRes) base_.shadowResolution = *opt_.shadowRes;
-    if (opt_.clamp) base_.clamp = *opt_.clamp;
-    if (opt_.interleave) base_.interleave = *opt_.interleave;
-    if (opt_.batch) base_.vplsPerBatch = *opt_.batch;
 
     ReferenceSettings rs;
     rs.width = base_.width, rs.height = base_.height;

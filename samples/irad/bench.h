@@ -27,9 +27,9 @@ struct BenchOptions {
     std::vector<float> clampValues{0.01f, 0.03f, 0.1f, 0.3f};  // 0 (off) is added to a non-empty list when the base clamps
     std::vector<uint32_t> sizeDivisors{2, 4};  // image sizes base/d
     std::vector<uint32_t> interleaveValues{2, 4};  // --interleave tile sides (the base's own is skipped)
-    // The base settings every series and sweep starts from (unset: the renderer's defaults).
-    std::optional<uint32_t> shadowRes, interleave, batch;
-    std::optional<float> clamp;
+    // The settings every series and sweep starts from: --shadow-res, --clamp, --interleave and
+    // --batch set them (default: the renderer's); size, N and seed come from the fields above.
+    RenderSettings base;
     uint32_t refSpp = 2048;
     int64_t ptMaxSpp = -1;  // path-tracer curve up to this spp; -1: refSpp / 4; 0: none
     int repeat = 1;         // render each point this many times, keep the fastest

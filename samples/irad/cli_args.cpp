@@ -110,13 +110,27 @@ const char* kBenchUsage =
     "                        --height if given, else at the CSV's largest size)\n"
     "  --validation          enable the Vulkan validation layer (also IRAD_VALIDATION=1)\n";
 
+// The settings that trade speed for accuracy beside the path count: `irad render` takes them,
+// and `irad bench` as the base of its sweeps; parsed alike for both.
+std::map<std::string, Handler> tradeOffOptions(RenderSettings& s) {
+    return {
+        {"--shadow-res", [&s](const std::string& v) { return integerOption("--shadow-res", 4, 16384, [&](long long x) { s.shadowResolution = uint32_t(x); }, v); }},
+        {"--batch", [&s](const std::string& v) { return integerOption("--batch", 1, 4096, [&](long long x) { s.vplsPerBatch = uint32_t(x); }, v); }},
+        {"--interleave", [&s](const std::string& v) { return integerOption("--interleave", 1, 4, [&](long long x) { s.interleave = uint32_t(x); }, v); }},
+        {"--clamp", [&s](const std::string& v) {
+             if (!parseFloat(v, s.clamp) || s.clamp < 0) return "--clamp expects a number >= 0, got '" + v + "'";
+             return std::string();
+         }},
+    };
+}
+
 std::string parseRender(const std::vector<std::string>& args, RenderOptions& out, bool& help) {
     RenderSettings& s = out.settings;
     bool outputGiven = false;
     // Options --target-error sets itself, and options its bench rows were all measured without
     // (the defaults), so that a measured relRMSE_lit would not describe the render.
     std::vector<std::string> chosenByTarget, notMeasured;
-    auto chosen = [&](const char* name, Handler h) {
+    auto chosen = [&](const std::string& name, Handler h) {
         return Handler([&chosenByTarget, name, h](const std::string& v) {
             chosenByTarget.push_back(name);
             return h(v);
@@ -141,14 +155,7 @@ std::string parseRender(const std::vector<std::string>& args, RenderOptions& out
         {"--seed", [&](const std::string& v) { return integerOption("--seed", 0, INT64_MAX, [&](long long x) { s.seed = uint64_t(x); }, v); }},
         {"--max-bounces", [&](const std::string& v) { return integerOption("--max-bounces", 0, 100000, [&](long long x) { s.maxBounces = int(x); }, v); }},
         {"--max-vpls", [&](const std::string& v) { return integerOption("--max-vpls", 1, 1000000000, [&](long long x) { s.maxVpls = uint64_t(x); }, v); }},
-        {"--shadow-res", chosen("--shadow-res", [&](const std::string& v) { return integerOption("--shadow-res", 4, 16384, [&](long long x) { s.shadowResolution = uint32_t(x); }, v); })},
         {"--camera", [&](const std::string& v) { return integerOption("--camera", 0, 1000000, [&](long long x) { s.camera = int(x); }, v); }},
-        {"--batch", chosen("--batch", [&](const std::string& v) { return integerOption("--batch", 1, 4096, [&](long long x) { s.vplsPerBatch = uint32_t(x); }, v); })},
-        {"--interleave", chosen("--interleave", [&](const std::string& v) { return integerOption("--interleave", 1, 4, [&](long long x) { s.interleave = uint32_t(x); }, v); })},
-        {"--clamp", chosen("--clamp", [&](const std::string& v) {
-             if (!parseFloat(v, s.clamp) || s.clamp < 0) return "--clamp expects a number >= 0, got '" + v + "'";
-             return std::string();
-         })},
         {"--sampler", chosen("--sampler", choiceOption(parseSampler, s.sampler))},
         {"--clamp-kind", unmeasured("--clamp-kind", choiceOption(parseClampKind, s.clampKind))},
         {"--brdf", unmeasured("--brdf", choiceOption(parseBrdfModel, s.brdf))},
@@ -162,6 +169,7 @@ std::string parseRender(const std::vector<std::string>& args, RenderOptions& out
          }},
         {"--bench-csv", [&](const std::string& v) { out.benchCsv = v; return std::string(); }},
     };
+    for (auto& [name, handler] : tradeOffOptions(s)) options[name] = chosen(name, handler);
     std::map<std::string, std::function<void()>> flags{{"--validation", [&] { out.validation = true; }}};
     std::vector<std::string> positionals;
     if (std::string e = walkArgs(args, options, flags, positionals, help); !e.empty() || help) return e;
@@ -284,15 +292,6 @@ std::string parseBench(const std::vector<std::string>& args, BenchOptions& out, 
         {"--clamp-values", [&](const std::string& v) { return listOption("--clamp-values", v, out.clampValues, clampItem); }},
         {"--sizes", [&](const std::string& v) { return listOption("--sizes", v, out.sizeDivisors, uintItem(2, 4096)); }},
         {"--interleave-values", [&](const std::string& v) { return listOption("--interleave-values", v, out.interleaveValues, uintItem(1, 4)); }},
-        {"--shadow-res", [&](const std::string& v) { return integerOption("--shadow-res", 4, 16384, [&](long long x) { out.shadowRes = uint32_t(x); }, v); }},
-        {"--interleave", [&](const std::string& v) { return integerOption("--interleave", 1, 4, [&](long long x) { out.interleave = uint32_t(x); }, v); }},
-        {"--batch", [&](const std::string& v) { return integerOption("--batch", 1, 4096, [&](long long x) { out.batch = uint32_t(x); }, v); }},
-        {"--clamp", [&](const std::string& v) {
-             float c;
-             if (!parseFloat(v, c) || c < 0) return "--clamp expects a number >= 0, got '" + v + "'";
-             out.clamp = c;
-             return std::string();
-         }},
         {"--ref-spp", [&](const std::string& v) { return integerOption("--ref-spp", 1, 1 << 24, [&](long long x) { out.refSpp = uint32_t(x); }, v); }},
         {"--pt-max-spp", [&](const std::string& v) { return integerOption("--pt-max-spp", 0, 1 << 24, [&](long long x) { out.ptMaxSpp = x; }, v); }},
         {"--repeat", [&](const std::string& v) { return integerOption("--repeat", 1, 100, [&](long long x) { out.repeat = int(x); }, v); }},
@@ -305,6 +304,7 @@ std::string parseBench(const std::vector<std::string>& args, BenchOptions& out, 
          }},
         {"--from", [&](const std::string& v) { out.fromCsv = v; return std::string(); }},
     };
+    options.merge(tradeOffOptions(out.base));
     std::map<std::string, std::function<void()>> flags{{"--validation", [&] { out.validation = true; }},
                                                         {"--no-cache", [&] { out.useCache = false; }}};
     std::vector<std::string> positionals;
