@@ -141,12 +141,27 @@ void RadicalInverseRange(uint32_t baseIndex, uint64_t begin, uint64_t count, dou
     uint64_t reversed = 0;
     for (uint64_t a = begin; a != 0 && digits <= safeDigits; a /= base) digit[digits++] = a % base;
     for (int m = 0; m < digits; ++m) reversed = reversed * base + digit[m];
-    for (uint64_t n = 0; n < count; ++n) {
+    for (uint64_t n = 0; n < count;) {
         if (digits > safeDigits) {
             for (; n < count; ++n) out[n] = RadicalInverse(baseIndex, begin + n);
             return;
         }
-        out[n] = std::min(double(reversed) * invPower[digits], kOneMinusEpsilon);
+        if (digits == 0) {  // a = 0; a + 1 = 1 has one digit
+            out[n++] = 0.0;
+            digit[digits++] = 1;
+            reversed = 1;
+            continue;
+        }
+        // While the last digit counts up to base - 1, each step adds base^(digits - 1) to the
+        // reversal: a run of values without a carry test each.
+        const uint64_t step = power[digits - 1];
+        const double scale = invPower[digits];
+        const uint64_t run = std::min<uint64_t>(base - digit[0], count - n);
+        for (uint64_t r = 0; r < run; ++r) out[n + r] = std::min(double(reversed + r * step) * scale, kOneMinusEpsilon);
+        n += run;
+        if (digit[0] + run < base) break;  // n == count
+        reversed += (run - 1) * step;  // a now ends in base - 1: carry into the next digit
+        digit[0] = base - 1;
         int m = 0;
         while (m < digits && digit[m] == base - 1) digit[m++] = 0;
         if (m == digits) {  // a + 1 = base^digits: one digit more, the reversal is 1
