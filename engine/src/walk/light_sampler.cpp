@@ -109,7 +109,7 @@ void orthonormalBasis(glm::vec3 n, glm::vec3& t, glm::vec3& b) {
     b = glm::vec3(c, sign + n.y * n.y * a, -n.y);
 }
 
-glm::vec3 cosineDirection(glm::vec3 n, double u0, double u1) {
+glm::vec3 cosineDirection(glm::vec3 t, glm::vec3 bt, glm::vec3 n, double u0, double u1) {
     // Concentric map of Shirley and Chiu: area-preserving and low-distortion, so stratified
     // points stay stratified on the disk. Its angle is pi/4 t (|a| > |b|) or pi/2 - pi/4 t with
     // t in [-1, 1], so only the sine and cosine of [-pi/4, pi/4] are needed. Both cases are
@@ -120,11 +120,15 @@ glm::vec3 cosineDirection(glm::vec3 n, double u0, double u1) {
     const SinCos sc = sinCosQuarterPi(r != 0 ? float(kPi / 4) * (q / r) : 0.0f);
     const float x = r * (wide ? sc.cos : sc.sin), y = r * (wide ? sc.sin : sc.cos);  // cos(pi/2 - t) = sin t
     float z = std::sqrt(std::max(0.0f, 1.0f - x * x - y * y));
-    glm::vec3 t, bt;
-    orthonormalBasis(n, t, bt);
     // Unit to rounding without a normalize (x^2 + y^2 + z^2 = 1 in an orthonormal frame): its
     // square root and division were 40 % of this function's time in the walk (perf).
     return x * t + y * bt + z * n;
+}
+
+glm::vec3 cosineDirection(glm::vec3 n, double u0, double u1) {
+    glm::vec3 t, b;
+    orthonormalBasis(n, t, b);
+    return cosineDirection(t, b, n, u0, u1);
 }
 
 LightSampler::LightSampler(const SceneGeometry& geometry) : geometry_(&geometry) {
@@ -133,10 +137,14 @@ LightSampler::LightSampler(const SceneGeometry& geometry) : geometry_(&geometry)
         const EmissiveTriangle& e = emitters[i];
         double sides = e.doubleSided ? 2.0 : 1.0;
         double power = sides * kPi * e.area * channelMean(e.meanRadiance);
-        if (power > 0)
-            entries_.push_back({EmitterEntry::Kind::Triangle, int(i), power,
-                                edgeMargin(e.p0, e.p1, e.p2, geometry.radius()),
-                                geometry.materials()[e.material].emissiveTexture.present()});
+        if (power > 0) {
+            EmitterEntry entry;
+            entry.index = int(i);
+            entry.power = power;
+            entry.edgeMargin = edgeMargin(e.p0, e.p1, e.p2, geometry.radius());
+            entry.texturedEmission = geometry.materials()[e.material].emissiveTexture.present();
+            entries_.push_back(entry);
+        }
     }
     triangleLights_ = entries_.size();
     const auto& lights = geometry.scene().lights;
@@ -150,11 +158,26 @@ LightSampler::LightSampler(const SceneGeometry& geometry) : geometry_(&geometry)
             power = intensity * spotSolidAngle(std::cos(l.innerConeAngle), std::cos(l.outerConeAngle));
         // A directional light's flux is what crosses the scene's bounding disk.
         if (l.type == LightType::Directional) power = intensity * kPi * r * r;
-        if (power > 0) entries_.push_back({EmitterEntry::Kind::Punctual, int(i), power});
+        if (power > 0) {
+            EmitterEntry entry;
+            entry.kind = EmitterEntry::Kind::Punctual;
+            entry.index = int(i);
+            entry.power = power;
+            entries_.push_back(entry);
+        }
     }
     for (const EmitterEntry& e : entries_) {
         totalPower_ += e.power;
         cdf_.push_back(totalPower_);
+    }
+    for (EmitterEntry& entry : entries_) {
+        entry.probability = entry.power / totalPower_;
+        if (entry.kind != EmitterEntry::Kind::Triangle) continue;
+        const EmissiveTriangle& e = emitters[size_t(entry.index)];
+        if (!entry.texturedEmission)
+            entry.vplPower = geometry.emission(e.material, glm::vec2(0)) * float(e.area / entry.probability);
+        orthonormalBasis(e.frontNormal, entry.frontTangent, entry.frontBitangent);
+        orthonormalBasis(-e.frontNormal, entry.backTangent, entry.backBitangent);
     }
 }
 
@@ -163,19 +186,19 @@ const EmitterEntry& LightSampler::pick(double& u, double& probability) const {
     size_t k = size_t(std::upper_bound(cdf_.begin(), cdf_.end(), target) - cdf_.begin());
     k = std::min(k, entries_.size() - 1);
     double lo = k ? cdf_[k - 1] : 0.0;
-    probability = entries_[k].power / totalPower_;
+    probability = entries_[k].probability;
     u = std::clamp((target - lo) / entries_[k].power, 0.0, 0x1.fffffffffffffp-1);
     return entries_[k];
 }
 
 LightSample LightSampler::sampleLight(double u0, double u1) const {
-    LightSample s;
-    const EmitterEntry& entry = pick(u0, s.probability);
-    s.entry = &entry;
-    s.u0 = u0;
-    s.u1 = u1;
-    if (entry.kind == EmitterEntry::Kind::Triangle) s.position = sampleTriangle(entry, s.probability, u0, u1);
-    return s;
+    double probability = 0;
+    const EmitterEntry& entry = pick(u0, probability);
+    // Initialised, not assigned: the point is then written where the sample is (copying the
+    // returned point stalled on store forwarding, perf).
+    return LightSample{&entry, probability, u0, u1,
+                       entry.kind == EmitterEntry::Kind::Triangle ? sampleTriangle(entry, probability, u0, u1)
+                                                                  : LightPositionSample{}};
 }
 
 LightPositionSample LightSampler::samplePosition(double u0, double u1) const { return sampleLight(u0, u1).position; }
@@ -193,10 +216,9 @@ LightPositionSample LightSampler::sampleTriangle(const EmitterEntry& entry, doub
     s.vpl.position = uniformTriangle(e, u0, u1, entry.edgeMargin);
     s.vpl.normal = e.frontNormal;
     s.vpl.doubleSided = e.doubleSided;
-    glm::vec3 le = entry.texturedEmission ? texturedEmission(*geometry_, e, s.vpl.position)
-                                          : geometry_->emission(e.material, glm::vec2(0));
     // P = Le / p(y0), p(y0) = pL / A.
-    s.vpl.power = le * float(e.area / pL);
+    s.vpl.power = entry.texturedEmission ? texturedEmission(*geometry_, e, s.vpl.position) * float(e.area / pL)
+                                         : entry.vplPower;
     return s;
 }
 
@@ -206,7 +228,7 @@ PathStart LightSampler::startPath(const LightSample& light, double u2, double u3
     const double pL = light.probability, u0 = light.u0, u1 = light.u1;
     if (entry.kind == EmitterEntry::Kind::Triangle) {
         const LightPositionSample& s = light.position;
-        glm::vec3 n = s.vpl.normal;
+        glm::vec3 n = s.vpl.normal, t = entry.frontTangent, b = entry.frontBitangent;
         float sides = 1.0f;
         if (s.vpl.doubleSided) {  // pick the side with u2, rescaled to keep its strata
             sides = 2.0f;
@@ -215,12 +237,14 @@ PathStart LightSampler::startPath(const LightSample& light, double u2, double u3
             } else {
                 u2 = (u2 - 0.5) * 2.0;
                 n = -n;
+                t = entry.backTangent;
+                b = entry.backBitangent;
             }
         }
         p.valid = true;
         p.position = s.vpl.position;
         p.normal = n;
-        p.direction = cosineDirection(n, u2, u3);
+        p.direction = cosineDirection(t, b, n, u2, u3);
         // beta_1 = Le pi / p(y0): the cosine-distributed direction cancels cos / pdf.
         p.throughput = s.vpl.power * float(kPi) * sides;
         return p;

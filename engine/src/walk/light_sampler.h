@@ -34,13 +34,19 @@ struct LightSample {
     LightPositionSample position;  // area lights: the point and its level-0 VPL
 };
 
-// What one emitter offers to the power distribution.
+// What one emitter offers to the power distribution. A triangle's per-sample constants are
+// computed once here: with them, a path's start on an untextured emitter is a square root and
+// a few multiply-adds.
 struct EmitterEntry {
     enum class Kind { Triangle, Punctual } kind = Kind::Triangle;
     int index = 0;  // into SceneGeometry::emitters() or Scene::lights
     double power = 0;
+    double probability = 0;  // power / total
     double edgeMargin = 0;  // triangles: edgeMargin(), computed once rather than per sample
     bool texturedEmission = false;  // triangles: Le varies over it (its uv is needed)
+    glm::vec3 vplPower{0};  // untextured triangles: Le / p(y0) = Le A / probability
+    glm::vec3 frontTangent{0}, frontBitangent{0};  // triangles: orthonormalBasis(frontNormal)
+    glm::vec3 backTangent{0}, backBitangent{0};    // and of -frontNormal (double-sided)
 };
 
 class LightSampler {
@@ -103,5 +109,7 @@ void orthonormalBasis(glm::vec3 n, glm::vec3& t, glm::vec3& b);
 // Cosine-distributed direction around the unit vector n from two uniform numbers (concentric
 // disk map); unit length up to float rounding.
 glm::vec3 cosineDirection(glm::vec3 n, double u0, double u1);
+// The same in the frame (t, b, n) of orthonormalBasis(n), where the caller has it.
+glm::vec3 cosineDirection(glm::vec3 t, glm::vec3 b, glm::vec3 n, double u0, double u1);
 
 }  // namespace irad
