@@ -4,58 +4,74 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cstddef>
+#include <new>
+#include <optional>
 #include <thread>
+#include <type_traits>
 
 #include "sampling/point_set.h"
 #include "walk/walk_step.h"
+#include "walk/walk_surfaces.h"
 
 namespace irad {
 namespace {
 
+// Paths are traced a chunk of kChunk consecutive indices at a time, level by level: the
+// chunk's points come from PointSet::sampleRange (incremental for Halton), and the rays of a
+// level go to Embree together, as packets.
+constexpr uint64_t kChunk = 256;
+
 // One VPL slot per (level, path), in the result's own VPL vector after the punctual lights:
-// slots are filled independently by the threads and compacted in order afterwards, so the
-// result does not depend on the thread count. Writing the slots where the result keeps them
-// touches the memory once: a separate table and a growing result vector cost the walk ~20 %
-// of its time in page faults (perf, Cornell box, 2^17 paths).
+// each chunk of paths writes its VPLs of a level in order from the first of its slots there,
+// and the blocks are moved together in (level, chunk) order afterwards, so the result does not
+// depend on the thread count. Writing the slots where the result keeps them touches the
+// memory once: a separate table and a growing result vector cost the walk ~20 % of its time
+// in page faults (perf, Cornell box, 2^17 paths). Counting and summing per chunk, and moving
+// whole blocks, replaced a pass that tested and summed every slot (7 % of the walk's time at
+// 2^17 paths, perf).
 struct SlotTable {
     std::vector<uint64_t> levelOffset;  // index of level j's first slot in `slots`
     Vpl* slots = nullptr;
-    std::vector<uint8_t> used;
+    size_t levels = 0;
+    std::vector<uint32_t> filled;       // [chunk * levels + j]: the chunk's VPLs at level j
+    std::vector<glm::dvec3> power;      // [chunk * levels + j]: the sum of their powers
 };
 
-SlotTable makeSlots(const WalkSchedule& schedule, std::vector<Vpl>& vpls) {
+SlotTable makeSlots(const WalkSchedule& schedule, uint64_t paths, std::vector<Vpl>& vpls) {
     SlotTable t;
     uint64_t offset = vpls.size();
     for (uint64_t n : schedule.pathsAtLevel) {
         t.levelOffset.push_back(offset);
         offset += n;
     }
-    t.used.assign(offset, 0);
+    t.levels = schedule.pathsAtLevel.size();
+    const uint64_t chunks = (paths + kChunk - 1) / kChunk;
+    t.filled.assign(chunks * t.levels, 0);
+    t.power.assign(chunks * t.levels, glm::dvec3(0));
     vpls.resize(offset);
     t.slots = vpls.data();
     return t;
 }
 
-// Moves the used slots down over the unused ones, keeping their order, drops the rest, and
-// counts the VPLs and sums the power of each level on the way (one pass over the slots).
+// Moves each chunk's block of VPLs of each level down behind the previous ones, keeping their
+// order, drops the unused slots, and adds up the counts and powers of each level.
 void compactSlots(const SlotTable& table, uint64_t firstSlot, WalkResult& result) {
     std::vector<Vpl>& vpls = result.vpls;
+    const size_t chunks = table.levels ? table.filled.size() / table.levels : 0;
     uint64_t kept = firstSlot;
-    for (uint64_t s = firstSlot; s < vpls.size(); ++s) {
-        if (!table.used[s]) continue;
-        const Vpl& v = vpls[s];
-        result.vplsAtLevel[v.level]++;
-        result.powerAtLevel[v.level] += glm::dvec3(v.power);
-        if (kept != s) vpls[kept] = v;
-        ++kept;
+    for (size_t j = 0; j < table.levels; ++j) {
+        for (size_t c = 0; c < chunks; ++c) {
+            const uint32_t n = table.filled[c * table.levels + j];
+            const uint64_t from = table.levelOffset[j] + c * kChunk;  // >= kept: blocks only shrink
+            if (n && from != kept) std::copy(vpls.begin() + int64_t(from), vpls.begin() + int64_t(from + n), vpls.begin() + int64_t(kept));
+            kept += n;
+            result.vplsAtLevel[j] += n;
+            result.powerAtLevel[j] += table.power[c * table.levels + j];
+        }
     }
     vpls.resize(kept);
 }
-
-// Paths are traced a chunk of kChunk consecutive indices at a time, level by level: the
-// chunk's points come from PointSet::sampleRange (incremental for Halton), and the rays of a
-// level go to Embree together, as packets.
-constexpr uint64_t kChunk = 256;
 
 // The chunk's paths still going at a level, in path order.
 struct LivePaths {
@@ -70,6 +86,7 @@ struct Walk {
     const LightSampler& lights;
     const PointSet& points;
     const WalkSchedule& schedule;
+    const WalkSurfaces* surfaces;  // null: hits through walkHitPoint
     SlotTable& table;
 
     // How many of the chunk's paths, from its first, reach level j (path i does while i < N_j).
@@ -78,11 +95,14 @@ struct Walk {
         return std::min(end, std::max(begin, schedule.pathsAtLevel[j])) - begin;
     }
 
-    // The slot of (level, path), marked used: the VPL is written in place (building it
-    // elsewhere and copying it cost the walk ~10 % in stalled store forwarding, perf).
-    Vpl& slot(size_t level, uint64_t path) {
-        table.used[table.levelOffset[level] + path] = 1;
-        return table.slots[table.levelOffset[level] + path];
+    // The chunk's next slot at `level`: the VPL is written in place (building it elsewhere
+    // and copying it cost the walk ~10 % in stalled store forwarding, perf).
+    Vpl& nextSlot(size_t level, uint64_t begin) {
+        uint32_t& filled = table.filled[begin / kChunk * table.levels + level];
+        return table.slots[table.levelOffset[level] + begin + filled++];
+    }
+    void addPower(size_t level, uint64_t begin, glm::dvec3 power) {
+        table.power[begin / kChunk * table.levels + level] += power;
     }
 
     // Level 0 of every path of the chunk (the direct-light VPL on an area light) and the first
@@ -95,26 +115,42 @@ struct Walk {
         points.sampleRange(begin, going, 2, u2.data());
         points.sampleRange(begin, going, 3, u3.data());
         const bool shared = points.directLightIsPathStart();
-        const float n0 = float(schedule.pathsAtLevel[0]);
-        live.count = 0;
+        const float invN0 = 1.0f / float(schedule.pathsAtLevel[0]);
+        // Two loops, each short enough for the processor to overlap consecutive paths' chains
+        // of square roots and multiplies (1.04x the walk's rays per second against one loop,
+        // Cornell box). The light samples are constructed in place in uninitialised storage:
+        // assigning each returned sample stalled on store forwarding (1.025x, perf).
+        static_assert(std::is_trivially_destructible_v<LightSample>);
+        alignas(LightSample) std::byte lightStorage[kChunk * sizeof(LightSample)];
+        LightSample* light = reinterpret_cast<LightSample*>(lightStorage);
+        glm::dvec3 power(0);
         for (uint64_t k = 0; k < n; ++k) {
             const uint64_t i = begin + k;
             // Hammersley: level 0 from its own point; the light sample only for paths going on.
-            LightSample light;
-            if (shared || k < going) light = lights.sampleLight(u0[k], u1[k]);
+            if (shared || k < going) ::new (static_cast<void*>(light + k)) LightSample(lights.sampleLight(u0[k], u1[k]));
             LightPositionSample direct;
             if (!shared) {
                 std::array<double, 2> d = points.directLightSample(i);
                 direct = lights.samplePosition(d[0], d[1]);
             }
-            const LightPositionSample& onLight = shared ? light.position : direct;
+            const LightPositionSample& onLight = shared ? light[k].position : direct;
             if (onLight.onArea && hasEnergy(onLight.vpl.power)) {
-                Vpl& vpl = slot(0, i);
-                vpl = onLight.vpl;
-                vpl.power /= n0;
+                // Field by field: a copy of the whole VPL followed by a read of its power
+                // stalled on store forwarding (perf).
+                Vpl& vpl = nextSlot(0, begin);
+                vpl.position = onLight.vpl.position;
+                vpl.normal = onLight.vpl.normal;
+                vpl.power = onLight.vpl.power * invN0;
+                power += glm::dvec3(vpl.power);
+                vpl.kind = VplKind::Surface;
+                vpl.level = 0;
+                vpl.doubleSided = onLight.vpl.doubleSided;
             }
-            if (k >= going) continue;
-            PathStart start = lights.startPath(light, u2[k], u3[k]);
+        }
+        addPower(0, begin, power);
+        live.count = 0;
+        for (uint64_t k = 0; k < going; ++k) {
+            PathStart start = lights.startPath(light[k], u2[k], u3[k]);
             if (!start.valid) continue;
             const WalkRay first = firstRay(start, geometry.radius());
             const uint32_t m = live.count++;
@@ -136,17 +172,20 @@ struct Walk {
         points.sampleRange(begin, going, uint32_t(2 * j + 3), u1.data());
         const float nj = float(schedule.pathsAtLevel[j]);
         const uint32_t traced = live.count;
+        glm::dvec3 power(0);
         uint32_t kept = 0;
         for (uint32_t m = 0; m < traced; ++m) {  // kept <= m: the list is rewritten in place
             if (!hits[m].hit) continue;
             const uint32_t k = live.path[m];
-            const SurfacePoint sp = walkHitPoint(geometry, hits[m], live.direction[m]);
-            const glm::vec3 rho = geometry.albedo(sp.material, sp.uv);
+            const SurfacePoint sp =
+                surfaces ? surfaces->hitPoint(hits[m], live.direction[m]) : walkHitPoint(geometry, hits[m], live.direction[m]);
+            const glm::vec3 rho = surfaces ? surfaces->albedo(sp) : geometry.albedo(sp.material, sp.uv);
             if (!hasEnergy(rho)) continue;
-            Vpl& vpl = slot(j, begin + k);
+            Vpl& vpl = nextSlot(j, begin);
             vpl.position = sp.position;
             vpl.normal = sp.shadingNormal;
             vpl.power = live.beta[m] * rho * (kInvPi / nj);  // P = beta_j rho / pi / N_j
+            power += glm::dvec3(vpl.power);
             vpl.kind = VplKind::Surface;
             vpl.level = uint32_t(j);
             vpl.doubleSided = false;
@@ -158,6 +197,7 @@ struct Walk {
             live.origin[kept] = offsetRayOrigin(sp.position, sp.geometricNormal, direction, geometry.radius());
             ++kept;
         }
+        addPower(j, begin, power);
         live.count = kept;
         return traced;
     }
@@ -219,11 +259,15 @@ WalkResult quasiRandomWalk(const SceneGeometry& geometry, const RayScene& rays, 
 
     std::unique_ptr<PointSet> points = makePointSet(settings.sampler, settings.paths, settings.seed);
     const uint64_t firstSlot = result.vpls.size();
-    SlotTable table = makeSlots(schedule, result.vpls);
+    SlotTable table = makeSlots(schedule, settings.paths, result.vpls);
+    uint64_t expectedRays = 0;  // one per path and level past the first
+    for (size_t j = 1; j < schedule.pathsAtLevel.size(); ++j) expectedRays += schedule.pathsAtLevel[j];
+    std::optional<WalkSurfaces> surfaces;
+    if (WalkSurfaces::pay(geometry, expectedRays)) surfaces.emplace(geometry);
     unsigned threads = settings.threads ? settings.threads : std::max(1u, std::thread::hardware_concurrency());
     std::atomic<uint64_t> next{0}, traced{0};
     auto worker = [&] {
-        Walk walk{geometry, rays, lights, *points, schedule, table};
+        Walk walk{geometry, rays, lights, *points, schedule, surfaces ? &*surfaces : nullptr, table};
         uint64_t local = 0;
         for (uint64_t begin; (begin = next.fetch_add(kChunk)) < settings.paths;)
             local += walk.traceChunk(begin, std::min<uint64_t>(settings.paths, begin + kChunk));
