@@ -180,7 +180,12 @@ TEST(Singularity, GrazingLightAndViewStayFinite) {
 // The Cornell box with extra triangles that have no area (collinear, repeated vertex, a point)
 // in its white and light primitives: they are never hit, never sampled (zero power), never
 // rasterised, and rho-bar weighs them by their zero area; the image is the same up to float
-// rounding. Measured: identical.
+// rounding. But they count as triangles, and the walk takes its hits from per-triangle records
+// only while its rays per thread reach the triangle count (WalkSurfaces::pay): here the box
+// walks with records and the padded box through walkHitPoint, which round the hit points
+// differently. Measured: relRMSE 2.7e-5 between the two (identical before the records);
+// the tolerance is 4x that, still far below any real effect of a degenerate triangle (a VPL
+// on one, a NaN: 1e-2 and more) and the estimator's own noise (~0.2).
 TEST(DegenerateGeometry, ZeroAreaTrianglesChangeNothing) {
     RenderSettings s = small(32, 64);
     Image base = renderOrFail(cornellBox(), s);
@@ -195,7 +200,7 @@ TEST(DegenerateGeometry, ZeroAreaTrianglesChangeNothing) {
     }
     ASSERT_TRUE(validateScene(scene).ok());
     Image image = renderOrFail(scene, s);
-    EXPECT_LE(relRmse(image, base), 1e-5);
+    EXPECT_LE(relRmse(image, base), 1e-4);
 }
 
 // Every vertex duplicated (no index shared between triangles) versus shared vertices.

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "lights/vpl_schedule.h"
 #include "sampling/point_set.h"
@@ -178,8 +179,23 @@ std::vector<Vpl> pathByPathWalk(const WalkFixture& f, const WalkSettings& ws, co
     return all;
 }
 
-// Over several chunks of paths and every sampler (Hammersley's own level 0 included). Packets
-// and single rays may round a hit's t and barycentrics differently, hence the 1e-5 tolerance.
+// The same VPLs in the same order. Packets and single rays may round a hit's t and
+// barycentrics differently, and hit records round the inset differently from walkHitPoint,
+// hence the 1e-5 tolerance.
+void expectSameVpls(const std::vector<Vpl>& got, const std::vector<Vpl>& expected, const std::string& label) {
+    ASSERT_EQ(got.size(), expected.size()) << label;
+    for (size_t k = 0; k < expected.size(); ++k) {
+        const Vpl &a = got[k], &b = expected[k];
+        ASSERT_EQ(a.level, b.level) << label << " VPL " << k;
+        for (int c = 0; c < 3; ++c) {
+            ASSERT_NEAR(a.position[c], b.position[c], 1e-5f) << label << " VPL " << k;
+            ASSERT_NEAR(a.normal[c], b.normal[c], 1e-5f) << label << " VPL " << k;
+            ASSERT_NEAR(a.power[c], b.power[c], 1e-5f * std::max(1.0f, std::abs(b.power[c]))) << label << " VPL " << k;
+        }
+    }
+}
+
+// Over several chunks of paths and every sampler (Hammersley's own level 0 included).
 TEST(QuasiRandomWalk, ChunkedWalkLeavesThePathByPathVpls) {
     WalkFixture f(cornellBox());
     for (SamplerKind kind : {SamplerKind::Halton, SamplerKind::Hammersley, SamplerKind::Scrambled, SamplerKind::Random}) {
@@ -188,19 +204,20 @@ TEST(QuasiRandomWalk, ChunkedWalkLeavesThePathByPathVpls) {
         ws.sampler = kind;
         ws.seed = 3;
         WalkResult walk = quasiRandomWalk(f.geometry, *f.rays, f.lights, ws);
-        std::vector<Vpl> expected = pathByPathWalk(f, ws, walk.schedule);
-        ASSERT_EQ(walk.vpls.size(), expected.size()) << samplerName(kind);
-        for (size_t k = 0; k < expected.size(); ++k) {
-            const Vpl &a = walk.vpls[k], &b = expected[k];
-            ASSERT_EQ(a.level, b.level) << samplerName(kind) << " VPL " << k;
-            for (int c = 0; c < 3; ++c) {
-                ASSERT_NEAR(a.position[c], b.position[c], 1e-5f) << samplerName(kind) << " VPL " << k;
-                ASSERT_NEAR(a.normal[c], b.normal[c], 1e-5f) << samplerName(kind) << " VPL " << k;
-                ASSERT_NEAR(a.power[c], b.power[c], 1e-5f * std::max(1.0f, std::abs(b.power[c])))
-                    << samplerName(kind) << " VPL " << k;
-            }
-        }
+        expectSameVpls(walk.vpls, pathByPathWalk(f, ws, walk.schedule), samplerName(kind));
     }
+}
+
+// The same where the scene has more triangles than the walk has rays: its hits then come from
+// walkHitPoint, not from per-triangle records (WalkSurfaces::pay).
+TEST(QuasiRandomWalk, ChunkedWalkWithoutHitRecordsLeavesThePathByPathVpls) {
+    WalkFixture f(furnaceSphere(0.6f, 1.0f, 64));
+    WalkSettings ws;
+    ws.paths = 300;
+    ws.threads = 1;
+    WalkResult walk = quasiRandomWalk(f.geometry, *f.rays, f.lights, ws);
+    ASSERT_LT(walk.raysTraced, f.geometry.triangleCount());
+    expectSameVpls(walk.vpls, pathByPathWalk(f, ws, walk.schedule), "no records");
 }
 
 TEST(QuasiRandomWalk, PointLightGivesOneExactLevelZeroVpl) {

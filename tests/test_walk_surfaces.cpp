@@ -34,7 +34,25 @@ Scene texturedFloorInCube() {
     for (Vec2 uv : {Vec2{0, 0}, Vec2{2, 0}, Vec2{2, 2}, Vec2{0, 2}}) p.uvs.push_back(uv);
     p.material = int(s.materials.size()) - 1;
     s.meshes[0].primitives.push_back(p);
+    // A wall textured only through metallic (the blue channel), which the albedo reads too.
+    Material metal = diffuseMaterial(0.8f, 0.0f, "textured metallic wall");
+    metal.metallicRoughnessTexture.image = 0;
+    metal.metallicRoughnessTexture.filter = Filter::Nearest;
+    s.materials.push_back(metal);
+    Primitive w;
+    addQuad(w, {-0.9f, -0.9f, -0.9f}, {0.9f, -0.9f, -0.9f}, {0.9f, 0.9f, -0.9f}, {-0.9f, 0.9f, -0.9f});
+    for (Vec2 uv : {Vec2{0, 0}, Vec2{1, 0}, Vec2{1, 1}, Vec2{0, 1}}) w.uvs.push_back(uv);
+    w.material = int(s.materials.size()) - 1;
+    s.meshes[0].primitives.push_back(w);
     return s;
+}
+
+// A smooth sphere seen through a scaled, rotated, mirrored instance: its interpolated normals
+// go through normalToWorld.
+Scene mirroredSmoothSphere() {
+    return transformed(furnaceSphere(0.8f, 1.0f, 16),
+                       glm::rotate(glm::mat4(1), 0.4f, glm::normalize(glm::vec3(1, 0.5f, 0.2f))) *
+                           glm::scale(glm::mat4(1), glm::vec3(-0.7f, 1.2f, 0.9f)));
 }
 
 // The Cornell box twice from one mesh: as is, and scaled, rotated and mirrored beside it.
@@ -51,13 +69,14 @@ Scene twoMirroredCornellBoxes() {
 }
 
 struct Counts {
-    int hits = 0, smooth = 0, textured = 0;
+    int hits = 0, smooth = 0, textured = 0, metallic = 0;
 };
 
 // Rays from random points in the bounds in random directions; every hit's record point against
 // walkHitPoint. Float rounding differs (the inset is applied to the edges instead of the
-// barycentrics), hence the tolerances: 1e-5 of the scene radius in position, 1e-5 in the unit
-// normals and the texture coordinates.
+// barycentrics; flat corner normals within 1e-6 are taken for the face normal), hence the
+// tolerances: 1e-5 of the scene radius in position, 1e-5 in the unit normals and in the
+// texture coordinates, which the records keep where the albedo is textured.
 Counts compareHits(const Scene& scene) {
     SceneGeometry geometry(scene);
     auto rays = RayScene::build(geometry);
@@ -82,12 +101,17 @@ Counts compareHits(const Scene& scene) {
             EXPECT_NEAR(got.geometricNormal[c], expected.geometricNormal[c], 1e-5f) << "ray " << k;
             EXPECT_NEAR(got.shadingNormal[c], expected.shadingNormal[c], 1e-5f) << "ray " << k;
         }
-        EXPECT_NEAR(got.uv.x, expected.uv.x, 1e-5f) << "ray " << k;
-        EXPECT_NEAR(got.uv.y, expected.uv.y, 1e-5f) << "ray " << k;
+        const Material& material = geometry.materials()[size_t(expected.material)];
+        const bool textured = material.baseColorTexture.present() || material.metallicRoughnessTexture.present();
+        if (textured) {
+            EXPECT_NEAR(got.uv.x, expected.uv.x, 1e-5f) << "ray " << k;
+            EXPECT_NEAR(got.uv.y, expected.uv.y, 1e-5f) << "ray " << k;
+        }
         const glm::vec3 rho = geometry.albedo(expected.material, expected.uv), gotRho = surfaces.albedo(got);
         for (int c = 0; c < 3; ++c) EXPECT_NEAR(gotRho[c], rho[c], 1e-6f) << "ray " << k;
         counts.smooth += glm::length(expected.shadingNormal - expected.geometricNormal) > 1e-3f;
-        counts.textured += geometry.materials()[size_t(expected.material)].baseColorTexture.present();
+        counts.textured += material.baseColorTexture.present();
+        counts.metallic += material.metallicRoughnessTexture.present();
     }
     return counts;
 }
@@ -106,6 +130,13 @@ TEST(WalkSurfaces, SmoothSphereAnswersAsWalkHitPoint) {
 TEST(WalkSurfaces, TexturedFloorAnswersAsWalkHitPoint) {
     Counts c = compareHits(texturedFloorInCube());
     EXPECT_GT(c.textured, 200);
+    EXPECT_GT(c.metallic, 200);
+}
+
+TEST(WalkSurfaces, SmoothMirroredInstanceAnswersAsWalkHitPoint) {
+    Counts c = compareHits(mirroredSmoothSphere());
+    EXPECT_GT(c.hits, 1000);
+    EXPECT_GT(c.smooth, c.hits / 2);
 }
 
 TEST(WalkSurfaces, ScaledRotatedMirroredInstancesAnswerAsWalkHitPoint) {
@@ -113,8 +144,9 @@ TEST(WalkSurfaces, ScaledRotatedMirroredInstancesAnswerAsWalkHitPoint) {
     EXPECT_GT(c.hits, 1000);
 }
 
-// Records cost about what a hit saves: built when the walk's rays outnumber the triangles.
-TEST(WalkSurfaces, PayWhenRaysOutnumberTriangles) {
+// Records cost about what a hit saves: built when a walk thread traces at least as many rays
+// as the scene has triangles.
+TEST(WalkSurfaces, PayWhenRaysPerThreadReachTheTriangles) {
     Scene scene = cornellBox();
     SceneGeometry geometry(scene);
     EXPECT_TRUE(WalkSurfaces::pay(geometry, geometry.triangleCount()));

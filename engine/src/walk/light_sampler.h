@@ -35,8 +35,8 @@ struct LightSample {
 };
 
 // What one emitter offers to the power distribution. A triangle's per-sample constants are
-// computed once here: with them, a path's start on an untextured emitter is a square root and
-// a few multiply-adds.
+// computed once here, not per path: the level-0 VPL's power of an untextured emitter and the
+// tangent frames of its sides.
 struct EmitterEntry {
     enum class Kind { Triangle, Punctual } kind = Kind::Triangle;
     int index = 0;  // into SceneGeometry::emitters() or Scene::lights

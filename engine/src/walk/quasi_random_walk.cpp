@@ -95,14 +95,14 @@ struct Walk {
         return std::min(end, std::max(begin, schedule.pathsAtLevel[j])) - begin;
     }
 
-    // The chunk's next slot at `level`: the VPL is written in place (building it elsewhere
-    // and copying it cost the walk ~10 % in stalled store forwarding, perf).
-    Vpl& nextSlot(size_t level, uint64_t begin) {
-        uint32_t& filled = table.filled[begin / kChunk * table.levels + level];
-        return table.slots[table.levelOffset[level] + begin + filled++];
-    }
-    void addPower(size_t level, uint64_t begin, glm::dvec3 power) {
-        table.power[begin / kChunk * table.levels + level] += power;
+    // The chunk's slots at `level`, from its first: the VPLs are written in place (building
+    // them elsewhere and copying cost the walk ~10 % in stalled store forwarding, perf).
+    Vpl* slotsAt(size_t level, uint64_t begin) const { return table.slots + table.levelOffset[level] + begin; }
+    // What the chunk left at `level`: kept in locals while it runs, so that neighbouring
+    // chunks on other threads do not write the same cache line VPL by VPL.
+    void record(size_t level, uint64_t begin, uint32_t count, glm::dvec3 power) {
+        table.filled[begin / kChunk * table.levels + level] = count;
+        table.power[begin / kChunk * table.levels + level] = power;
     }
 
     // Level 0 of every path of the chunk (the direct-light VPL on an area light) and the first
@@ -122,7 +122,9 @@ struct Walk {
         // assigning each returned sample stalled on store forwarding (1.025x, perf).
         static_assert(std::is_trivially_destructible_v<LightSample>);
         alignas(LightSample) std::byte lightStorage[kChunk * sizeof(LightSample)];
-        LightSample* light = reinterpret_cast<LightSample*>(lightStorage);
+        LightSample* light = std::launder(reinterpret_cast<LightSample*>(lightStorage));
+        Vpl* const slots = slotsAt(0, begin);
+        uint32_t made = 0;
         glm::dvec3 power(0);
         for (uint64_t k = 0; k < n; ++k) {
             const uint64_t i = begin + k;
@@ -137,7 +139,7 @@ struct Walk {
             if (onLight.onArea && hasEnergy(onLight.vpl.power)) {
                 // Field by field: a copy of the whole VPL followed by a read of its power
                 // stalled on store forwarding (perf).
-                Vpl& vpl = nextSlot(0, begin);
+                Vpl& vpl = slots[made++];
                 vpl.position = onLight.vpl.position;
                 vpl.normal = onLight.vpl.normal;
                 vpl.power = onLight.vpl.power * invN0;
@@ -147,7 +149,7 @@ struct Walk {
                 vpl.doubleSided = onLight.vpl.doubleSided;
             }
         }
-        addPower(0, begin, power);
+        record(0, begin, made, power);
         live.count = 0;
         for (uint64_t k = 0; k < going; ++k) {
             PathStart start = lights.startPath(light[k], u2[k], u3[k]);
@@ -172,8 +174,9 @@ struct Walk {
         points.sampleRange(begin, going, uint32_t(2 * j + 3), u1.data());
         const float nj = float(schedule.pathsAtLevel[j]);
         const uint32_t traced = live.count;
+        Vpl* const slots = slotsAt(j, begin);
+        uint32_t made = 0, kept = 0;
         glm::dvec3 power(0);
-        uint32_t kept = 0;
         for (uint32_t m = 0; m < traced; ++m) {  // kept <= m: the list is rewritten in place
             if (!hits[m].hit) continue;
             const uint32_t k = live.path[m];
@@ -181,7 +184,7 @@ struct Walk {
                 surfaces ? surfaces->hitPoint(hits[m], live.direction[m]) : walkHitPoint(geometry, hits[m], live.direction[m]);
             const glm::vec3 rho = surfaces ? surfaces->albedo(sp) : geometry.albedo(sp.material, sp.uv);
             if (!hasEnergy(rho)) continue;
-            Vpl& vpl = nextSlot(j, begin);
+            Vpl& vpl = slots[made++];
             vpl.position = sp.position;
             vpl.normal = sp.shadingNormal;
             vpl.power = live.beta[m] * rho * (kInvPi / nj);  // P = beta_j rho / pi / N_j
@@ -197,7 +200,7 @@ struct Walk {
             live.origin[kept] = offsetRayOrigin(sp.position, sp.geometricNormal, direction, geometry.radius());
             ++kept;
         }
-        addPower(j, begin, power);
+        record(j, begin, made, power);
         live.count = kept;
         return traced;
     }
@@ -262,9 +265,9 @@ WalkResult quasiRandomWalk(const SceneGeometry& geometry, const RayScene& rays, 
     SlotTable table = makeSlots(schedule, settings.paths, result.vpls);
     uint64_t expectedRays = 0;  // one per path and level past the first
     for (size_t j = 1; j < schedule.pathsAtLevel.size(); ++j) expectedRays += schedule.pathsAtLevel[j];
-    std::optional<WalkSurfaces> surfaces;
-    if (WalkSurfaces::pay(geometry, expectedRays)) surfaces.emplace(geometry);
     unsigned threads = settings.threads ? settings.threads : std::max(1u, std::thread::hardware_concurrency());
+    std::optional<WalkSurfaces> surfaces;  // built on this thread, saving time on all of them
+    if (WalkSurfaces::pay(geometry, expectedRays / threads)) surfaces.emplace(geometry);
     std::atomic<uint64_t> next{0}, traced{0};
     auto worker = [&] {
         Walk walk{geometry, rays, lights, *points, schedule, surfaces ? &*surfaces : nullptr, table};

@@ -35,7 +35,8 @@ struct WalkResult {
 // ray: the hit moved off its triangle's edges (edgeMargin of walk/light_sampler.h), so that
 // the next ray does not start in a neighbouring wall's plane and the VPL's shadow map does not
 // clip that wall away; its normals turned to the side the light arrives from, since both faces
-// reflect (SPEC §1). Every walk takes its hits through this.
+// reflect (SPEC §1). Every walk takes its hits through this or through WalkSurfaces, which
+// reproduces it from per-triangle records.
 SurfacePoint walkHitPoint(const SceneGeometry& geometry, const RayHit& hit, glm::vec3 direction);
 
 WalkResult quasiRandomWalk(const SceneGeometry& geometry, const RayScene& rays, const LightSampler& lights,

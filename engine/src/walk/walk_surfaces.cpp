@@ -8,8 +8,9 @@
 namespace irad {
 namespace {
 
-// A corner normal this close to the face normal (after walkHitPoint's turn to its side) leaves
-// the shading normal equal to the face normal to float rounding: the record needs no detail.
+// A corner normal this close to the face normal (after walkHitPoint's turn to its side) is
+// taken for it: the record needs no detail, and the VPL's normal moves by at most 1e-6 (under ten
+// ulps of a unit vector, far below what the cosine of a bounce resolves).
 constexpr float kFlatTolerance = 1e-6f;
 
 bool sameAsFace(glm::vec3 cornerNormal, glm::vec3 face, float side) {
@@ -20,8 +21,8 @@ bool sameAsFace(glm::vec3 cornerNormal, glm::vec3 face, float side) {
 
 }  // namespace
 
-bool WalkSurfaces::pay(const SceneGeometry& geometry, uint64_t expectedRays) {
-    return geometry.triangleCount() <= expectedRays;
+bool WalkSurfaces::pay(const SceneGeometry& geometry, uint64_t raysPerThread) {
+    return geometry.triangleCount() <= raysPerThread;
 }
 
 WalkSurfaces::WalkSurfaces(const SceneGeometry& geometry) : geometry_(&geometry) {

@@ -22,12 +22,13 @@ public:
     explicit WalkSurfaces(const SceneGeometry& geometry);
 
     // Building a record costs about what it saves one hit, so a walk builds them only when
-    // its rays outnumber the scene's triangles (a 10^6-triangle scene walked with 10^4 paths
-    // keeps walkHitPoint).
-    static bool pay(const SceneGeometry& geometry, uint64_t expectedRays);
+    // each of its threads traces at least as many rays as the scene has triangles (a
+    // 10^6-triangle scene walked with 10^4 paths keeps walkHitPoint).
+    static bool pay(const SceneGeometry& geometry, uint64_t raysPerThread);
 
     // walkHitPoint(geometry, hit, direction), up to float rounding (the inset is applied to
-    // the edges instead of the barycentrics).
+    // the edges instead of the barycentrics), except the texture coordinate: kept only where
+    // the albedo is textured (the walk reads it for nothing else), (0, 0) elsewhere.
     // Inline: a few multiply-adds on the walk's hottest loop.
     SurfacePoint hitPoint(const RayHit& hit, glm::vec3 direction) const;
     // geometry.albedo(sp.material, sp.uv), taken from a per-material table where the material
