@@ -8,7 +8,9 @@ file(GLOB IRAD_REFERENCE_CODE CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/engine/include/irad/reference.h
   ${PROJECT_SOURCE_DIR}/engine/src/reference/*.cpp ${PROJECT_SOURCE_DIR}/engine/src/reference/*.h
   ${PROJECT_SOURCE_DIR}/engine/src/scene/scene_geometry.* ${PROJECT_SOURCE_DIR}/engine/src/scene/texture_lookup.*
-  ${PROJECT_SOURCE_DIR}/engine/src/walk/ray_scene.* ${PROJECT_SOURCE_DIR}/engine/src/render/camera_setup.*
+  ${PROJECT_SOURCE_DIR}/engine/src/walk/ray_scene.* ${PROJECT_SOURCE_DIR}/engine/src/walk/light_sampler.*
+  ${PROJECT_SOURCE_DIR}/engine/src/render/camera_setup.* ${PROJECT_SOURCE_DIR}/engine/src/render/brdf.h
+  ${PROJECT_SOURCE_DIR}/engine/src/render/brdf_model.*
   ${PROJECT_SOURCE_DIR}/engine/src/sampling/pcg32.cpp ${PROJECT_SOURCE_DIR}/engine/src/sampling/point_set.h)
 string(REPLACE ";" "|" IRAD_REFERENCE_CODE_ARG "${IRAD_REFERENCE_CODE}")
 add_custom_command(
