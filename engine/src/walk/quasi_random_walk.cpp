@@ -222,21 +222,14 @@ SurfacePoint walkHitPoint(const SceneGeometry& geometry, const RayHit& hit, glm:
     const PreparedPrimitive& p = geometry.meshes()[size_t(inst.mesh)].primitives[size_t(hit.primitive)];
     const uint32_t i0 = p.indices[3 * hit.triangle], i1 = p.indices[3 * hit.triangle + 1],
                    i2 = p.indices[3 * hit.triangle + 2];
-    // The corners in world space once: the margin, the position and the face normal all use them.
-    const glm::vec3 p0 = glm::vec3(inst.toWorld * glm::vec4(p.positions[i0], 1.0f));
-    const glm::vec3 e1 = glm::mat3(inst.toWorld) * (p.positions[i1] - p.positions[i0]);
-    const glm::vec3 e2 = glm::mat3(inst.toWorld) * (p.positions[i2] - p.positions[i0]);
-    const glm::vec3 face = glm::cross(e1, e2);
-    const float twiceArea = glm::length(face);
-    const glm::vec3 e3 = e2 - e1;
-    const float longest = std::sqrt(std::max({glm::dot(e1, e1), glm::dot(e2, e2), glm::dot(e3, e3)}));
+    const WalkTriangle t = walkTriangle(inst, p, i0, i1, i2, geometry.radius());
     float u = hit.u, v = hit.v;
-    insetBarycentrics(u, v, edgeMargin(twiceArea, longest, geometry.radius()));
+    insetBarycentrics(u, v, t.margin);
     const float w = 1.0f - u - v;
     SurfacePoint s;
     s.material = p.material;
-    s.position = p0 + u * e1 + v * e2;
-    s.geometricNormal = twiceArea > 0 ? face * (1.0f / twiceArea) : glm::vec3(0, 0, 1);
+    s.position = t.p0 + u * t.e1 + v * t.e2;
+    s.geometricNormal = t.normal;
     glm::vec3 ns = inst.normalToWorld * (w * p.normals[i0] + u * p.normals[i1] + v * p.normals[i2]);
     const float len = glm::length(ns);
     s.shadingNormal = len > 0 ? ns * (1.0f / len) : s.geometricNormal;

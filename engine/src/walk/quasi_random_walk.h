@@ -2,6 +2,8 @@
 // reflection j while i < N_j; each level leaves one VPL per live path.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -30,6 +32,32 @@ struct WalkResult {
     std::vector<glm::dvec3> powerAtLevel;    // sum of the surface VPLs' powers
     uint64_t raysTraced = 0;
 };
+
+// A triangle as the walk's hits see it, in world space: its first corner and two edges, its
+// unit face normal (either side; (0, 0, 1) when it has no area) and its edge margin
+// (edgeMargin of walk/light_sampler.h). walkHitPoint and WalkSurfaces both derive it here, so
+// their points agree to the rounding of where the inset is applied.
+struct WalkTriangle {
+    glm::vec3 p0, e1, e2, normal;
+    float margin = 0;
+    bool hasArea = false;
+};
+
+inline WalkTriangle walkTriangle(const PreparedInstance& inst, const PreparedPrimitive& p, uint32_t i0, uint32_t i1,
+                                 uint32_t i2, float sceneRadius) {
+    WalkTriangle t;
+    t.p0 = glm::vec3(inst.toWorld * glm::vec4(p.positions[i0], 1.0f));
+    t.e1 = glm::mat3(inst.toWorld) * (p.positions[i1] - p.positions[i0]);
+    t.e2 = glm::mat3(inst.toWorld) * (p.positions[i2] - p.positions[i0]);
+    const glm::vec3 face = glm::cross(t.e1, t.e2);
+    const float twiceArea = glm::length(face);
+    const glm::vec3 e3 = t.e2 - t.e1;
+    const float longest = std::sqrt(std::max({glm::dot(t.e1, t.e1), glm::dot(t.e2, t.e2), glm::dot(e3, e3)}));
+    t.margin = edgeMargin(twiceArea, longest, sceneRadius);
+    t.hasArea = twiceArea > 0;
+    t.normal = t.hasArea ? face * (1.0f / twiceArea) : glm::vec3(0, 0, 1);
+    return t;
+}
 
 // The surface point where a walk ray arriving along `direction` leaves its VPL and the next
 // ray: the hit moved off its triangle's edges (edgeMargin of walk/light_sampler.h), so that

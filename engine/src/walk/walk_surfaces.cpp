@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "walk/light_sampler.h"
+#include "walk/quasi_random_walk.h"
 
 namespace irad {
 namespace {
@@ -35,34 +36,25 @@ WalkSurfaces::WalkSurfaces(const SceneGeometry& geometry) : geometry_(&geometry)
     records_.reserve(geometry.triangleCount());
     for (const PreparedInstance& inst : geometry.instances()) {
         firstPrimitive_.push_back(uint32_t(firstRecord_.size()));
-        const glm::mat3 linear(inst.toWorld);
         for (const PreparedPrimitive& p : geometry.meshes()[size_t(inst.mesh)].primitives) {
             firstRecord_.push_back(uint32_t(records_.size()));
             const bool needsUv = texturedAlbedo_[size_t(p.material)] != 0;
             for (size_t t = 0; t < p.triangleCount(); ++t) {
                 const uint32_t i0 = p.indices[3 * t], i1 = p.indices[3 * t + 1], i2 = p.indices[3 * t + 2];
-                // The same world corners, margin and face normal as walkHitPoint.
-                const glm::vec3 p0 = glm::vec3(inst.toWorld * glm::vec4(p.positions[i0], 1.0f));
-                const glm::vec3 e1 = linear * (p.positions[i1] - p.positions[i0]);
-                const glm::vec3 e2 = linear * (p.positions[i2] - p.positions[i0]);
-                const glm::vec3 face = glm::cross(e1, e2);
-                const float twiceArea = glm::length(face);
-                const glm::vec3 e3 = e2 - e1;
-                const float longest = std::sqrt(std::max({glm::dot(e1, e1), glm::dot(e2, e2), glm::dot(e3, e3)}));
-                const float margin = edgeMargin(twiceArea, longest, geometry.radius());
-                const float keep = float(1.0 - 3.0 * double(margin));
+                const WalkTriangle tri = walkTriangle(inst, p, i0, i1, i2, geometry.radius());
+                const float margin = tri.margin, keep = float(1.0 - 3.0 * double(margin));
                 Record r;
-                r.corner = p0 + margin * (e1 + e2);
-                r.edge1 = keep * e1;
-                r.edge2 = keep * e2;
-                r.normal = twiceArea > 0 ? face * (1.0f / twiceArea) : glm::vec3(0, 0, 1);
+                r.corner = tri.p0 + margin * (tri.e1 + tri.e2);
+                r.edge1 = keep * tri.e1;
+                r.edge2 = keep * tri.e2;
+                r.normal = tri.normal;
                 r.material = p.material;
                 Detail d;
                 d.n0 = inst.normalToWorld * p.normals[i0];
                 d.n1 = inst.normalToWorld * p.normals[i1];
                 d.n2 = inst.normalToWorld * p.normals[i2];
                 const float side = glm::dot(d.n0, r.normal) < 0 ? -1.0f : 1.0f;
-                const bool flat = twiceArea > 0 && sameAsFace(d.n0, r.normal, side) &&
+                const bool flat = tri.hasArea && sameAsFace(d.n0, r.normal, side) &&
                                   sameAsFace(d.n1, r.normal, side) && sameAsFace(d.n2, r.normal, side);
                 if (!flat || needsUv) {
                     if (needsUv && !p.uvs.empty()) {
