@@ -25,6 +25,9 @@ const char* kRenderUsage =
     "                      builtin:point-light-sphere, builtin:door, builtin:animated-cornell-box\n"
     "  -o, --output FILE   OpenEXR output, RGBA float (default cornell.exr)\n"
     "  --png FILE          sRGB preview beside it (default cornell.png when run with no arguments)\n"
+    "  --oracle FILE.exr   also write the visibility oracle: the same VPLs, clamp, BRDF and jitter with\n"
+    "                      every shadow ray traced on the CPU (Embree) instead of looked up in a shadow\n"
+    "                      map, and print the shadow maps' error against it (visibility: relRMSE_lit E)\n"
     "  --exposure E        preview exposure in stops (default 0)\n"
     "  --width W --height H  image size (default 512 x 512)\n"
     "  --paths N           light paths (default 256)\n"
@@ -168,6 +171,7 @@ std::string parseRender(const std::vector<std::string>& args, RenderOptions& out
              return std::string();
          }},
         {"--bench-csv", [&](const std::string& v) { out.benchCsv = v; return std::string(); }},
+        {"--oracle", [&](const std::string& v) { out.oracle = v; return std::string(); }},
     };
     for (auto& [name, handler] : tradeOffOptions(s)) options[name] = chosen(name, handler);
     std::map<std::string, std::function<void()>> flags{{"--validation", [&] { out.validation = true; }}};

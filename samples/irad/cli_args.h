@@ -28,6 +28,8 @@ struct RenderOptions {
     // --compensate SPP: add Kollig & Keller's compensation of the clamp, traced with SPP gather
     // paths per pixel (0: none).
     uint32_t compensateSpp = 0;
+    // --oracle FILE: also write the same VPLs' image with ray-traced visibility (empty: none).
+    std::string oracle;
 };
 
 struct ReferenceOptions {

@@ -17,6 +17,8 @@
 #include "irad/reference.h"
 #include "irad/renderer.h"
 #include "irad/scene.h"
+#include "irad/session.h"
+#include "irad/visibility_oracle.h"
 #include "progress_bar.h"
 #include "reference_cache.h"
 #include "scene_source.h"
@@ -123,6 +125,33 @@ Status addClampCompensation(const Scene& scene, const cli::RenderOptions& opt, I
     return {};
 }
 
+// The render through a session, so that the visibility oracle can replay the same VPLs.
+Result<Image> renderWithOracle(Renderer& renderer, const Scene& scene, const RenderSettings& settings,
+                               RenderStats& stats, Image& oracle, cli::ProgressBar& bar) {
+    auto progress = [&](const char* phase, double f) { bar.update(phase, f); };
+    auto session = renderer.beginSession(scene, settings, progress);
+    if (!session) return session.status();
+    if (Status s = (*session)->renderPasses((*session)->passCount(), progress); !s) return s;
+    auto image = (*session)->readback();
+    if (!image) return image.status();
+    stats = (*session)->stats();
+    auto traced = renderVisibilityOracle(**session, {}, [&](double f) { bar.update("oracle", f); });
+    if (!traced) return traced.status();
+    oracle = std::move(*traced);
+    return image;
+}
+
+// The shadow maps' error: the render against the oracle of its own VPLs.
+Status reportVisibilityError(const Image& image, const Image& oracle, const std::string& path) {
+    if (Status s = writeExr(oracle, path); !s) return s;
+    auto m = compareVisibility(image, oracle);
+    if (!m) return Status::failure(path + ": " + m.message());
+    std::fprintf(stderr, "visibility: relRMSE_lit %.6g, relRMSE %.6g, lit mean ratio %.4f / %.4f / %.4f against the "
+                 "oracle (%s)\n", m->relRmseLit, m->relRmse, m->meanRatioLit[0], m->meanRatioLit[1],
+                 m->meanRatioLit[2], path.c_str());
+    return {};
+}
+
 int runRender(const std::vector<std::string>& args) {
     cli::RenderOptions opt;
     bool help = false;
@@ -143,11 +172,17 @@ int runRender(const std::vector<std::string>& args) {
     if (!renderer) return fail(renderer.message());
     cli::ProgressBar bar;
     RenderStats stats;
-    auto image = (*renderer)->render(*scene, opt.settings, &stats,
-                                     [&](const char* phase, double f) { bar.update(phase, f); });
+    Image oracle;
+    auto image = opt.oracle.empty()
+                     ? (*renderer)->render(*scene, opt.settings, &stats,
+                                           [&](const char* phase, double f) { bar.update(phase, f); })
+                     : renderWithOracle(**renderer, *scene, opt.settings, stats, oracle, bar);
     bar.finish();
     if (!image) return fail(image.message());
     for (const std::string& line : stats.log.lines) std::fprintf(stderr, "%s\n", line.c_str());
+    if (!opt.oracle.empty()) {
+        if (Status s = reportVisibilityError(*image, oracle, opt.oracle); !s) return fail(s.message());
+    }
     if (opt.compensateSpp > 0)
         if (Status s = addClampCompensation(*scene, opt, *image); !s) return fail(s.message());
     if (Status s = writeExr(*image, opt.output); !s) return fail(s.message());

@@ -9,10 +9,11 @@ Result<Scene> loadScene(const std::string& name) {
     if (name == "builtin:furnace") return furnaceSphere(0.8f, 1.0f);
     if (name == "builtin:point-light-sphere") return pointLightSphere(0.5f, 3.14159265f);
     if (name == "builtin:door") return doorScene();
+    if (name == "builtin:sealed-rooms") return sealedRooms();
     if (name == "builtin:animated-cornell-box") return animatedCornellBox();
     if (name.rfind("builtin:", 0) == 0)
         return Status::failure("unknown built-in scene '" + name +
-                               "' (builtin:cornell-box, builtin:furnace, builtin:point-light-sphere, builtin:door, "
+                               "' (builtin:cornell-box, builtin:furnace, builtin:point-light-sphere, builtin:door, builtin:sealed-rooms, "
                                "builtin:animated-cornell-box)");
     return loadGltf(name);
 }

@@ -27,6 +27,13 @@ struct ErrorMetrics {
 // the image's mean is 0 too and +-infinity otherwise.
 Result<ErrorMetrics> compareImages(const Image& image, const Image& reference);
 
+// The shadow maps' error: a render against its visibility oracle (irad/visibility_oracle.h).
+// As compareImages, but the lit set also leaves out the pixels next to a directly seen
+// emitter: where an emitter's edge crosses a pixel, the rasteriser's sub-pixel snapping (1/256
+// pixel on lavapipe) and the oracle's exact rays can see it in a different number of passes,
+// a difference that has nothing to do with visibility.
+Result<ErrorMetrics> compareVisibility(const Image& image, const Image& oracle);
+
 // False-colour map of e = mean over RGB of |x - r| / (r + 0.1 rbar) per pixel, A = 1, for
 // writePng: black (e = 0) -> blue -> green -> yellow -> white (e >= 1, and NaN), brightness
 // rising with e. Empty when the images cannot be compared (sizes differ, no reference energy).

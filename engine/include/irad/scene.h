@@ -123,6 +123,7 @@ Status validateScene(const Scene& scene);
 // Built-in scenes, needing no file.
 Scene cornellBox();            // the Cornell Program of Computer Graphics box, in metres
 Scene doorScene();             // two rooms, a narrow door, the light in the room the camera does not see
+Scene sealedRooms();           // two rooms split by zero-thickness walls; camera 0 in the dark one
 Scene furnaceSphere(float albedo, float emission, int segments = 64);  // closed, inward faces
 Scene pointLightSphere(float albedo, float intensity, int segments = 64);
 // The Cornell box with its short block sliding and turning on the floor and the ceiling light

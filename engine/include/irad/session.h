@@ -52,6 +52,7 @@ public:
 
     struct Impl;
     explicit RenderSession(std::unique_ptr<Impl> impl);
+    const Impl* impl() const { return impl_.get(); }  // for the engine's own CPU passes
 
 private:
     std::unique_ptr<Impl> impl_;

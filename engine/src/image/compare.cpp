@@ -125,11 +125,30 @@ double relMseBias(double referenceMean) { return 0.01 * referenceMean * referenc
 
 }  // namespace
 
-Result<ErrorMetrics> compareImages(const Image& image, const Image& reference) {
+namespace {
+
+// Which pixels form the lit set: those whose reference max channel is at most `threshold`,
+// less, with `emitterMargin`, every pixel next to (8-neighbourhood) one above it.
+std::vector<uint8_t> litMask(const Image& reference, float threshold, bool emitterMargin) {
+    const uint32_t w = reference.width, h = reference.height;
+    std::vector<uint8_t> mask(size_t(w) * h);
+    for (uint32_t y = 0; y < h; ++y)
+        for (uint32_t x = 0; x < w; ++x) mask[size_t(y) * w + x] = largestChannel(reference.pixel(x, y)) <= threshold;
+    if (!emitterMargin) return mask;
+    std::vector<uint8_t> eroded = mask;
+    for (uint32_t y = 0; y < h; ++y)
+        for (uint32_t x = 0; x < w; ++x)
+            for (uint32_t ny = y ? y - 1 : 0; ny <= std::min(y + 1, h - 1); ++ny)
+                for (uint32_t nx = x ? x - 1 : 0; nx <= std::min(x + 1, w - 1); ++nx)
+                    if (!mask[size_t(ny) * w + nx]) eroded[size_t(y) * w + x] = 0;
+    return eroded;
+}
+
+Result<ErrorMetrics> compareOver(const Image& image, const Image& reference, bool emitterMargin) {
     if (Status s = checkComparable(image, reference); !s) return s;
     const double rbar = meanColour(reference);
     if (!(rbar > 0)) return Status::failure("reference has no energy");
-    const float threshold = litThreshold(reference);
+    const std::vector<uint8_t> inLitSet = litMask(reference, litThreshold(reference), emitterMargin);
     const double bias = relMseBias(rbar);
 
     ErrorSums all, lit;
@@ -140,7 +159,7 @@ Result<ErrorMetrics> compareImages(const Image& image, const Image& reference) {
             const float* xp = image.pixel(x, y);
             const float* rp = reference.pixel(x, y);
             all.add(xp, rp);
-            if (largestChannel(rp) <= threshold) lit.add(xp, rp);
+            if (inLitSet[size_t(y) * image.width + x]) lit.add(xp, rp);
             for (int c = 0; c < kColourChannels; ++c) {
                 const double d = double(xp[c]) - rp[c];
                 relMseSum += d * d / (double(rp[c]) * rp[c] + bias);
@@ -159,6 +178,16 @@ Result<ErrorMetrics> compareImages(const Image& image, const Image& reference) {
     m.meanRatioLit = channelRatios(lit);
     m.litFraction = double(lit.pixels) / double(all.pixels);
     return m;
+}
+
+}  // namespace
+
+Result<ErrorMetrics> compareImages(const Image& image, const Image& reference) {
+    return compareOver(image, reference, false);
+}
+
+Result<ErrorMetrics> compareVisibility(const Image& image, const Image& oracle) {
+    return compareOver(image, oracle, true);
 }
 
 namespace {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "reference/traced_vpl_light.h"
 #include "render/brdf_model.h"
 #include "walk/light_sampler.h"
 
@@ -92,59 +93,16 @@ bool ClampCompensation::sampleDirection(const Vertex& x, Pcg32& rng, glm::vec3& 
     return glm::dot(n, wi) > 0 && glm::dot(x.geometricNormal, wi) > 0;
 }
 
-bool ClampCompensation::visible(const Vertex& y, glm::vec3 target, glm::vec3 targetNormal, bool hasNormal) const {
-    glm::vec3 d = target - y.position;
-    float len = glm::length(d);
-    if (!(len > 0)) return false;
-    glm::vec3 w = d / len;
-    glm::vec3 from = offsetRayOrigin(y.position, y.geometricNormal, w, sceneRadius_);
-    glm::vec3 to = hasNormal ? offsetRayOrigin(target, targetNormal, -w, sceneRadius_) : target;
-    glm::vec3 e = to - from;
-    float distance = glm::length(e);
-    if (!(distance > 0)) return true;
-    return !rays_->occluded(from, e / distance, distance);
-}
-
 // The clamped sum of shade.frag's vplIrradiance at y, times rho(y) / pi (the walk is diffuse).
 glm::vec3 ClampCompensation::reflectedVplLight(const Vertex& y, CompensationCounters& counters) const {
     if (!(maxComponent(y.albedo) > 0)) return glm::vec3(0);
-    const glm::vec3 n = y.shadingNormal;
+    const Receiver receiver{y.position, y.geometricNormal, y.shadingNormal};
     glm::vec3 sum(0);
     uint64_t shadowRays = 0;
     for (const Vpl& v : *vpls_) {
-        if (v.kind == VplKind::Directional) {
-            glm::vec3 wi = -glm::normalize(v.normal);
-            float cosX = glm::dot(n, wi);
-            if (cosX <= 0 || glm::dot(y.geometricNormal, wi) <= 0) continue;
-            ++shadowRays;
-            glm::vec3 from = offsetRayOrigin(y.position, y.geometricNormal, wi, sceneRadius_);
-            if (rays_->occluded(from, wi, INFINITY)) continue;
-            sum += v.power * cosX;
-            continue;
-        }
-        glm::vec3 toLight = v.position - y.position;
-        float d2 = glm::dot(toLight, toLight);
-        if (!(d2 > 0)) continue;
-        glm::vec3 w = toLight / std::sqrt(d2);
-        float cosX = glm::dot(n, w);
-        if (cosX <= 0) continue;
-        float g;
-        if (v.kind == VplKind::Surface) {
-            float cosY = glm::dot(v.normal, -w);
-            if (v.doubleSided) cosY = std::abs(cosY);
-            if (cosY <= 0) continue;
-            g = clamp_.clamped(cosX * cosY, d2);
-        } else {
-            g = cosX / d2;
-            if (v.kind == VplKind::Spot) g *= spotFalloff(glm::dot(glm::normalize(v.normal), -w), v.cosInner, v.cosOuter);
-            if (g <= 0) continue;
-        }
-        if (!(maxComponent(v.power) * g > 0)) continue;
-        ++shadowRays;
-        bool surface = v.kind == VplKind::Surface;
-        glm::vec3 vplSide = surface && v.doubleSided && glm::dot(v.normal, -w) < 0 ? -v.normal : v.normal;
-        if (!visible(y, v.position, vplSide, surface)) continue;
-        sum += v.power * g;
+        TracedVplLight light = tracedVplLight(*rays_, sceneRadius_, clamp_, v, receiver);
+        shadowRays += light.traced ? 1 : 0;
+        sum += light.irradiance;
     }
     counters.shadowRays += shadowRays;
     return y.albedo * kInvPi * sum;

@@ -75,7 +75,6 @@ private:
     bool sampleDirection(const Vertex& x, Pcg32& rng, glm::vec3& wi, glm::vec3& weight) const;
     // rho(y) / pi * the clamped VPL sum at y, as shade.frag computes it (Embree visibility).
     glm::vec3 reflectedVplLight(const Vertex& y, CompensationCounters& counters) const;
-    bool visible(const Vertex& y, glm::vec3 target, glm::vec3 targetNormal, bool hasNormal) const;
 
     const SceneGeometry* geometry_;
     const RayScene* rays_;

@@ -210,6 +210,7 @@ Result<std::unique_ptr<RenderSession>> RenderSession::Impl::beginWithVpls(const 
 
 Status RenderSession::Impl::createPasses(const std::vector<Vpl>& vpls) {
     vplCount = vpls.size();
+    this->vpls = vpls;
     batch = batchSizeFor(settings, *ctx, vpls.size());
     passes = std::max<uint32_t>(kMinPasses, uint32_t((vpls.size() + batch - 1) / batch));
     passStride = passStrideFor(batch, *ctx);
@@ -327,13 +328,16 @@ void RenderSession::Impl::writeCameras() {
     auto* out = static_cast<CameraData*>(cameraBuffer.mapped());
     uint32_t n = std::min(passes, kMaxJitters);
     for (uint32_t p = 0; p < n; ++p) {
-        // Halton (2, 3) points: the passes sample the pixel area evenly, so edges converge to the
-        // box-filtered pixel average (SPEC §1); pass 0 sits at the pixel centre.
-        const uint64_t k = uint64_t(p) + 1 + jitterOffset;  // jitterOffset: 0 but for beginWithVpls
-        glm::vec2 jitter(float(RadicalInverse(0, k)) - 0.5f, float(RadicalInverse(1, k)) - 0.5f);
-        out[p].clipFromWorld = jitteredClipFromWorld(camera, settings.width, settings.height, jitter);
+        out[p].clipFromWorld = jitteredClipFromWorld(camera, settings.width, settings.height, jitterOfStep(p));
         out[p].position = glm::vec4(camera.position, 1);
     }
+}
+
+glm::vec2 RenderSession::Impl::jitterOfStep(uint32_t step) const {
+    // Halton (2, 3) points: the passes sample the pixel area evenly, so edges converge to the
+    // box-filtered pixel average (SPEC §1); pass 0 sits at the pixel centre.
+    const uint64_t k = uint64_t(step % kMaxJitters) + 1 + jitterOffset;  // jitterOffset: 0 but for beginWithVpls
+    return glm::vec2(float(RadicalInverse(0, k)) - 0.5f, float(RadicalInverse(1, k)) - 0.5f);
 }
 
 uint32_t RenderSession::Impl::vplsInPass(uint32_t pass) const {

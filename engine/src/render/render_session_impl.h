@@ -38,6 +38,8 @@ struct RenderSession::Impl {
 
     Status createPasses(const std::vector<Vpl>& vpls);
     void writeCameras();
+    // The sub-pixel jitter (pixels, -0.5 .. 0.5) of the step-th pass rendered.
+    glm::vec2 jitterOfStep(uint32_t step) const;
     uint32_t vplsInPass(uint32_t pass) const;
     void recordPassRange(VkCommandBuffer target, uint32_t first, uint32_t n, bool timestamps);
     Status renderPasses(uint32_t count, const ProgressCallback& progress);
@@ -57,6 +59,7 @@ struct RenderSession::Impl {
     ShadowFrame frame;
     RenderStats stats;
     uint64_t vplCount = 0;
+    std::vector<Vpl> vpls;  // the session's VPLs, as uploaded (renderVisibilityOracle reads them)
     uint32_t batch = 1, passes = 1, passStride = 1, done = 0;
     std::vector<uint32_t> order;  // passes in the order they are rendered
     uint64_t jitterOffset = 0;    // see beginWithVpls
