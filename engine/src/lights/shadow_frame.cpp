@@ -1,10 +1,6 @@
 #include "lights/shadow_frame.h"
 
-#include "walk/light_sampler.h"
-
 namespace irad {
-
-static_assert(kEdgeDistance >= 2.0 * double(kShadowNear), "VPLs must stay farther than near from edges");
 
 ShadowFrame shadowFrameFor(glm::vec3 center, float radius) {
     ShadowFrame f;
@@ -16,7 +12,9 @@ ShadowFrame shadowFrameFor(glm::vec3 center, float radius) {
     // walk/light_sampler.h), so a neighbouring wall at a concave edge is never that close. It
     // cannot be much smaller: the VPL's own surface, edge-on in the side faces, rounds into
     // slivers that a smaller near lets through (1e-7 R moved shadows by 2 % relRMSE between
-    // scene scales).
+    // scene scales). Drawing the nearer geometry at the nearest depth instead (depth clamp)
+    // blocks the horizon of every side face with those slivers: 5-9 % of the light lost on the
+    // Cornell box.
     f.nearPlane = kShadowNear * radius;
     return f;
 }

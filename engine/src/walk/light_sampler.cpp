@@ -1,9 +1,13 @@
 #include "walk/light_sampler.h"
 
+#include "lights/shadow_frame.h"
+
 #include <algorithm>
 #include <cmath>
 
 namespace irad {
+
+static_assert(kEdgeDistance >= 2.0 * double(kShadowNear), "VPLs must stay farther than near from edges");
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;

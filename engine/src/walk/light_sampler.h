@@ -3,6 +3,7 @@
 // light's position) and a direction is drawn as the light emits.
 #pragma once
 
+#include <algorithm>
 #include <glm/glm.hpp>
 #include <vector>
 
@@ -83,11 +84,13 @@ private:
 };
 
 // Light samples and walk hit points are kept off triangle edges (see uniformTriangle in
-// light_sampler.cpp): mapped onto the triangle shrunk about its centroid by a barycentric
-// margin that puts them at least kEdgeDistance R (R the scene radius) from every edge, and at
-// least kEdgeInset, but never more than kMaxEdgeInset. kEdgeDistance is twice the shadow maps'
-// near plane (lights/shadow_frame.h, checked there): a VPL closer than near to the neighbouring
-// wall at a concave edge clips that wall out of its cube map and lights what lies behind it.
+// light_sampler.cpp) by a barycentric margin that puts them at least kEdgeDistance R (R the
+// scene radius) from every edge, and at least kEdgeInset, but never more than kMaxEdgeInset:
+// light samples by mapping them onto the triangle shrunk about its centroid (area-uniform),
+// walk hits by moving only those nearer an edge than that (keepOffEdges). kEdgeDistance is
+// twice the shadow maps' near plane (lights/shadow_frame.h, checked in light_sampler.cpp): a
+// VPL closer than near to the neighbouring wall at a concave edge clips that wall out of its
+// cube map and lights what lies behind it.
 inline constexpr double kEdgeInset = 1e-5;
 inline constexpr double kEdgeDistance = 2e-5;
 inline constexpr double kMaxEdgeInset = 1e-2;
@@ -99,6 +102,20 @@ float edgeMargin(float twiceArea, float longestEdge, float sceneRadius);
 inline void insetBarycentrics(float& u, float& v, double margin = kEdgeInset) {
     u = float(margin + (1.0 - 3.0 * margin) * double(u));
     v = float(margin + (1.0 - 3.0 * margin) * double(v));
+}
+// Moves a hit point (Embree barycentrics u, v) that lies within `margin` of an edge to that
+// distance, perpendicular to the edge, and leaves every other point where it is. Walk hits use
+// this rather than insetBarycentrics: shrinking the whole triangle moves points in its interior
+// too, and one that lies next to a wall standing on the triangle (a T-junction: a zero-thickness
+// divider on a floor quad that spans both rooms) is carried through the wall into the other
+// room, where its VPL lights what no light reaches.
+inline void keepOffEdges(float& u, float& v, float margin) {
+    const float w = 1.0f - u - v;
+    if (u >= margin && v >= margin && w >= margin) return;
+    float cu = std::max(u, margin), cv = std::max(v, margin), cw = std::max(w, margin);
+    const float scale = 1.0f / (cu + cv + cw);
+    u = cu * scale;
+    v = cv * scale;
 }
 
 // Smooth spot falloff of KHR_lights_punctual between the inner and outer cone.

@@ -224,7 +224,7 @@ SurfacePoint walkHitPoint(const SceneGeometry& geometry, const RayHit& hit, glm:
                    i2 = p.indices[3 * hit.triangle + 2];
     const WalkTriangle t = walkTriangle(inst, p, i0, i1, i2, geometry.radius());
     float u = hit.u, v = hit.v;
-    insetBarycentrics(u, v, t.margin);
+    keepOffEdges(u, v, t.margin);
     const float w = 1.0f - u - v;
     SurfacePoint s;
     s.material = p.material;

@@ -36,7 +36,7 @@ struct WalkResult {
 // A triangle as the walk's hits see it, in world space: its first corner and two edges, its
 // unit face normal (either side; (0, 0, 1) when it has no area) and its edge margin
 // (edgeMargin of walk/light_sampler.h). walkHitPoint and WalkSurfaces both derive it here, so
-// their points agree to the rounding of where the inset is applied.
+// their points agree.
 struct WalkTriangle {
     glm::vec3 p0, e1, e2, normal;
     float margin = 0;

@@ -543,7 +543,7 @@ void view(const SceneGeometry& geometry, const RayScene& rays, const WalkSetting
         RayHit hit = rays.intersect(offsetRayOrigin(p, ng, w, radius), w);
         ++traced;
         if (!hit.hit) return false;
-        insetBarycentrics(hit.u, hit.v);
+        keepOffEdges(hit.u, hit.v, float(kEdgeInset));
         SurfacePoint sp = geometry.surfacePoint(hit.instance, hit.primitive, hit.triangle, hit.u, hit.v);
         if (glm::dot(sp.geometricNormal, w) > 0) {
             sp.geometricNormal = -sp.geometricNormal;

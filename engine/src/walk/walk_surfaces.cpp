@@ -42,13 +42,13 @@ WalkSurfaces::WalkSurfaces(const SceneGeometry& geometry) : geometry_(&geometry)
             for (size_t t = 0; t < p.triangleCount(); ++t) {
                 const uint32_t i0 = p.indices[3 * t], i1 = p.indices[3 * t + 1], i2 = p.indices[3 * t + 2];
                 const WalkTriangle tri = walkTriangle(inst, p, i0, i1, i2, geometry.radius());
-                const float margin = tri.margin, keep = float(1.0 - 3.0 * double(margin));
                 Record r;
-                r.corner = tri.p0 + margin * (tri.e1 + tri.e2);
-                r.edge1 = keep * tri.e1;
-                r.edge2 = keep * tri.e2;
+                r.corner = tri.p0;
+                r.edge1 = tri.e1;
+                r.edge2 = tri.e2;
                 r.normal = tri.normal;
                 r.material = p.material;
+                r.margin = tri.margin;
                 Detail d;
                 d.n0 = inst.normalToWorld * p.normals[i0];
                 d.n1 = inst.normalToWorld * p.normals[i1];
@@ -63,7 +63,6 @@ WalkSurfaces::WalkSurfaces(const SceneGeometry& geometry) : geometry_(&geometry)
                         d.uv2 = p.uvs[i2];
                     }
                     if (flat) d.n0 = d.n1 = d.n2 = r.normal;
-                    d.margin = margin;
                     r.detail = uint32_t(details_.size());
                     details_.push_back(d);
                 }

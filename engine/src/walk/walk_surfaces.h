@@ -26,8 +26,7 @@ public:
     // 10^6-triangle scene walked with 10^4 paths keeps walkHitPoint).
     static bool pay(const SceneGeometry& geometry, uint64_t raysPerThread);
 
-    // walkHitPoint(geometry, hit, direction), up to float rounding (the inset is applied to
-    // the edges instead of the barycentrics), except the texture coordinate: kept only where
+    // walkHitPoint(geometry, hit, direction), except the texture coordinate: kept only where
     // the albedo is textured (the walk reads it for nothing else), (0, 0) elsewhere.
     // Inline: a few multiply-adds on the walk's hottest loop.
     SurfacePoint hitPoint(const RayHit& hit, glm::vec3 direction) const;
@@ -37,18 +36,18 @@ public:
 
 private:
     static constexpr uint32_t kFlat = ~0u;
-    // One cache line per hit: 56 bytes used.
+    // One cache line per hit: 60 bytes used.
     struct alignas(64) Record {
-        glm::vec3 corner;  // p0 + m (e1 + e2): the inset triangle's first corner
-        glm::vec3 edge1, edge2;  // (1 - 3m) e1, (1 - 3m) e2
+        glm::vec3 corner;        // p0, the triangle's first corner in world space
+        glm::vec3 edge1, edge2;  // p1 - p0, p2 - p0
         glm::vec3 normal;  // unit face normal (either side; the walk turns it to the ray)
         int material = 0;
         uint32_t detail = kFlat;  // index into details_, or kFlat: shading normal = face normal
+        float margin = 0;         // keepOffEdges' barycentric margin
     };
     struct Detail {
         glm::vec3 n0, n1, n2;  // corner normals in world space (not normalised)
         glm::vec2 uv0{0}, uv1{0}, uv2{0};
-        float margin = 0;
     };
 
     const SceneGeometry* geometry_;
@@ -64,13 +63,13 @@ inline SurfacePoint WalkSurfaces::hitPoint(const RayHit& hit, glm::vec3 directio
     const Record& r = records_[firstRecord_[firstPrimitive_[size_t(hit.instance)] + uint32_t(hit.primitive)] + hit.triangle];
     SurfacePoint s;
     s.material = r.material;
-    s.position = r.corner + hit.u * r.edge1 + hit.v * r.edge2;
+    float u = hit.u, v = hit.v;
+    keepOffEdges(u, v, r.margin);
+    s.position = r.corner + u * r.edge1 + v * r.edge2;
     s.geometricNormal = r.normal;
     s.shadingNormal = r.normal;
     if (r.detail != kFlat) {
         const Detail& d = details_[r.detail];
-        float u = hit.u, v = hit.v;
-        insetBarycentrics(u, v, d.margin);
         const float w = 1.0f - u - v;
         const glm::vec3 ns = w * d.n0 + u * d.n1 + v * d.n2;
         const float len = glm::length(ns);
