@@ -49,8 +49,7 @@ void writeOutputs(vec3 vplLight, vec3 le) {
 
 // Cube face f sees local direction r as sc = s.x r[a.x], tc = s.y r[a.y], ma = s.z r[a.z]
 // (a = kFaceAxes[f], s = kFaceSigns[f]: the Vulkan spec's "Cube Map Face Selection" table, as
-// shadow.vert renders the faces), so a face texel's centre (sc, tc) at ma = 1 is the local
-// direction with r[a.x] = s.x sc, r[a.y] = s.y tc, r[a.z] = s.z.
+// shadow.vert renders the faces); cubeFace picks the face a lookup of r lands on.
 const ivec3 kFaceAxes[6] = ivec3[](ivec3(2, 1, 0), ivec3(2, 1, 0), ivec3(0, 2, 1), ivec3(0, 2, 1), ivec3(0, 1, 2),
                                    ivec3(0, 1, 2));
 const vec3 kFaceSigns[6] = vec3[](vec3(-1, -1, 1), vec3(1, -1, -1), vec3(1, 1, 1), vec3(1, -1, -1), vec3(1, -1, 1),
@@ -63,9 +62,8 @@ int cubeFace(vec3 r) {
     return r.z >= 0.0 ? 4 : 5;
 }
 
-vec3 texelDirection(int face, vec2 st) {
-    ivec3 a = kFaceAxes[face];
-    vec3 s = kFaceSigns[face];
+// The local direction through the point st (the face's coordinates, |st| may exceed 1) of face f.
+vec3 faceDirection(ivec3 a, vec3 s, vec2 st) {
     vec3 r;
     r[a.x] = s.x * st.x;
     r[a.y] = s.y * st.y;
@@ -73,44 +71,50 @@ vec3 texelDirection(int face, vec2 st) {
     return r;
 }
 
-// Shadow test against the VPL's cube map, in the map's own frame: the receiver is lit unless one
-// of the four texels around its direction holds something nearer than the receiver's own plane
-// along that texel's centre ray. A texel's nearest surface is a point sample in a direction up
-// to a texel away from the receiver's, so comparing it with the receiver's own distance needs a
-// slack, and any slack lets light through an occluder closer to the receiver than it: a
-// zero-thickness wall standing on a floor that runs on beneath it into the dark room. Compared
-// with the receiver's plane along each texel's own ray, the receiver's surface is never its own
-// occluder (no slack), and a wall between the light and the receiver is found exactly: the
-// receiver's direction lies inside the square of the four texel centres, so one of them looks
-// through the wall on the far side of the junction, where the wall stands in front of the plane.
-// The plane is raised one texel footprint along the normal, which absorbs curvature, facets and
-// shading normals within a texel; the four texels are one textureGather.
-// The map stores near / ma of the nearest occluder (ma: distance along the face's major axis;
-// 0 where nothing was drawn, shadow.vert).
+// The stored S of the texel nearest the direction r (major component 1 on face a), expressed on
+// that face's major axis even where r lies beyond the face's edge: there the texel belongs to
+// the neighbouring face and holds near over the distance along its own major axis, max |r|.
+float storedOnFace(vec3 r, uint layer) {
+    vec3 m = abs(r);
+    return texture(shadowCubes, vec4(r, float(layer))).r * max(max(m.x, m.y), m.z);
+}
+
+// Shadow test against the VPL's cube map, in the map's own frame. The map stores S = near / ma
+// of the nearest occluder (ma: distance along the face's major axis; 0 where nothing was drawn,
+// shadow.vert), which is affine in the face's coordinates for a plane, so the bilinear blend of
+// the four texels around the receiver's direction (one textureGather; four lookups where they
+// straddle the face's edge) is exactly the depth of a planar occluder along that direction. The
+// receiver is lit when that blend is no nearer than the receiver itself, raised one texel
+// footprint along its normal (which absorbs curvature, facets and shading normals within a
+// texel). There is no depth slack: any slack lets light through an occluder closer to the
+// receiver than it, such as a zero-thickness wall standing on a floor that runs on beneath it
+// into the dark room. There every texel around the receiver's direction sees the wall, or the
+// near side's floor in front of it, so the blend is at least as near as the wall along the
+// receiver's ray and the receiver stays dark however close to the wall it lies.
 float cubeVisibility(GpuVpl v, vec3 x, vec3 n) {
     float footprint = distance(x, v.position.xyz) * pc.texelAngle;
     vec3 d = x + n * footprint - v.position.xyz;
     vec3 local = vec3(dot(d, v.tangent.xyz), dot(d, v.bitangent.xyz), dot(d, v.axis.xyz));
-    vec3 normal = vec3(dot(n, v.tangent.xyz), dot(n, v.bitangent.xyz), dot(n, v.axis.xyz));
-    vec4 stored = textureGather(shadowCubes, vec4(local, float(v.info.y)));
     int face = cubeFace(local);
     ivec3 a = kFaceAxes[face];
     vec3 s = kFaceSigns[face];
+    float ma = s.z * local[a.z];
+    vec2 st = vec2(s.x * local[a.x], s.y * local[a.y]) / ma;
     float res = round(2.0 / pc.texelAngle);
-    vec2 st = vec2(s.x * local[a.x], s.y * local[a.y]) / (s.z * local[a.z]);
-    vec2 corner = floor((st * 0.5 + 0.5) * res - 0.5);  // texel (i0, j0) of the bilinear footprint
-    float planeOffset = dot(local, normal);             // < 0: the VPL is on the plane's front side
-    // textureGather's order: (i0, j1), (i1, j1), (i1, j0), (i0, j0).
-    const vec2 kGatherOffsets[4] = vec2[](vec2(0, 1), vec2(1, 1), vec2(1, 0), vec2(0, 0));
-    for (int k = 0; k < 4; ++k) {
-        if (stored[k] == 0.0) continue;  // nothing drawn there
-        vec3 ray = texelDirection(face, ((corner + kGatherOffsets[k] + 0.5) / res) * 2.0 - 1.0);
-        float toward = dot(ray, normal);
-        // The plane along the texel's ray at ma = planeOffset / toward; a ray that never meets
-        // it (toward >= 0) has everything it sees in front of the plane.
-        if (toward >= 0.0 || pc.nearPlane * toward > stored[k] * planeOffset * (1.0 - 1e-5)) return 0.0;
+    vec2 texel = (st * 0.5 + 0.5) * res - 0.5;
+    vec2 corner = floor(texel);
+    vec2 w = texel - corner;  // the bilinear weights within the footprint
+    vec4 stored;              // textureGather's order: (i0, j1), (i1, j1), (i1, j0), (i0, j0)
+    if (all(greaterThanEqual(corner, vec2(0.0))) && all(lessThanEqual(corner, vec2(res - 2.0)))) {
+        stored = textureGather(shadowCubes, vec4(local, float(v.info.y)));
+    } else {
+        const vec2 kGatherOffsets[4] = vec2[](vec2(0, 1), vec2(1, 1), vec2(1, 0), vec2(0, 0));
+        for (int k = 0; k < 4; ++k)
+            stored[k] = storedOnFace(faceDirection(a, s, ((corner + kGatherOffsets[k] + 0.5) / res) * 2.0 - 1.0),
+                                     v.info.y);
     }
-    return 1.0;
+    float occluder = mix(mix(stored.w, stored.z, w.x), mix(stored.x, stored.y, w.x), w.y);
+    return occluder * ma <= pc.nearPlane * (1.0 + 1e-5) ? 1.0 : 0.0;
 }
 
 float directionalVisibility(GpuVpl v, vec3 x, vec3 n) {

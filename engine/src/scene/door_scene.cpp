@@ -95,6 +95,14 @@ Scene doorScene() {
                                                  glm::vec3(0, 1, 0)));
     std::copy(glm::value_ptr(toWorld), glm::value_ptr(toWorld) + 16, camera.cameraToWorld.m.begin());
     scene.cameras.push_back(camera);
+    // Camera 1 looks at the dividing wall from room A, the door in the picture: the wall's edges,
+    // the light fanning through the opening onto room A's floor, the contact lines at its foot.
+    Camera wall;
+    wall.name = "door wall camera";
+    wall.yfov = glm::radians(60.0f);
+    toWorld = glm::inverse(glm::lookAt(glm::vec3(0.1f, 0.6f, 0.5f), glm::vec3(0.975f, 0.4f, 0.55f), glm::vec3(0, 1, 0)));
+    std::copy(glm::value_ptr(toWorld), glm::value_ptr(toWorld) + 16, wall.cameraToWorld.m.begin());
+    scene.cameras.push_back(wall);
     return scene;
 }
 
