@@ -114,7 +114,22 @@ float cubeVisibility(GpuVpl v, vec3 x, vec3 n) {
                                      v.info.y);
     }
     float occluder = mix(mix(stored.w, stored.z, w.x), mix(stored.x, stored.y, w.x), w.y);
-    return occluder * ma <= pc.nearPlane * (1.0 + 1e-5) ? 1.0 : 0.0;
+    if (occluder * ma > pc.nearPlane * (1.0 + 1e-5)) return 0.0;
+    // An occluder that ends within a texel of the receiver's ray (a wall that meets another
+    // only along a corner line) blends with what lies past its end. A texel that sees something
+    // both in front of the receiver's plane and nearer than the receiver shadows it.
+    vec3 normal = vec3(dot(n, v.tangent.xyz), dot(n, v.bitangent.xyz), dot(n, v.axis.xyz));
+    float planeOffset = dot(local, normal);  // < 0: the VPL is on the plane's front side
+    const vec2 kOffsets[4] = vec2[](vec2(0, 1), vec2(1, 1), vec2(1, 0), vec2(0, 0));
+    for (int k = 0; k < 4; ++k) {
+        if (stored[k] * ma <= pc.nearPlane) continue;  // no nearer than the receiver
+        vec3 ray = faceDirection(a, s, ((corner + kOffsets[k] + 0.5) / res) * 2.0 - 1.0);
+        float toward = dot(ray, normal);
+        // In front of the plane: nearer than where the texel's ray meets it (planeOffset / toward),
+        // or the ray never meets it (toward >= 0).
+        if (toward >= 0.0 || pc.nearPlane * toward > stored[k] * planeOffset) return 0.0;
+    }
+    return 1.0;
 }
 
 float directionalVisibility(GpuVpl v, vec3 x, vec3 n) {
