@@ -57,6 +57,8 @@ void main() {
     ivec3 a = kFaceAxes[face];
     vec3 s = kFaceSigns[face];
     float ma = s.z * r[a.z];
-    // z / w = near / ma: z <= w clips at the near plane, and nothing is clipped far away.
+    // z / w = near / ma, and nothing is clipped far away. Nearer than the near plane z / w > 1,
+    // which the pipeline's depth clamp draws at 1, the nearest depth, instead of clipping it
+    // away (which would open a hole in the map toward a wall closer than near).
     gl_Position = vec4(s.x * r[a.x], s.y * r[a.y], pc.nearPlane, ma);
 }

@@ -32,7 +32,10 @@ RenderSettings small(uint32_t size, uint32_t paths, float clamp) {
     RenderSettings s;
     s.width = s.height = size;
     s.paths = paths;
-    s.shadowResolution = 128;
+    // 256: the shadow maps' own bias (no depth slack, so a little contact shadow at concave
+    // edges: 0.7 % of the Cornell box's light at 256, measured against the visibility oracle)
+    // stays well inside the 1 % the compensated mean is held to.
+    s.shadowResolution = 256;
     s.clamp = clamp;
     return s;
 }

@@ -19,9 +19,11 @@ ShadowFrame shadowFrameFor(glm::vec3 center, float radius) {
     return f;
 }
 
-VplInput toGpuInput(const Vpl& vpl) {
+VplInput toGpuInput(const Vpl& vpl, const ShadowFrame& frame) {
     VplInput v;
-    v.position = glm::vec4(vpl.position, float(uint32_t(vpl.kind)));
+    const bool lifted = vpl.kind == VplKind::Surface && !vpl.doubleSided;
+    const glm::vec3 position = lifted ? vpl.position + 2.0f * frame.nearPlane * vpl.normal : vpl.position;
+    v.position = glm::vec4(position, float(uint32_t(vpl.kind)));
     v.axis = glm::vec4(vpl.normal, vpl.doubleSided ? 1.0f : 0.0f);
     v.power = glm::vec4(vpl.power, float(vpl.level));
     v.cone = glm::vec4(vpl.cosInner, vpl.cosOuter, 0, 0);

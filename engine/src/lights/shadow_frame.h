@@ -25,7 +25,12 @@ struct ShadowFrame {
 // range; near is kShadowNear of the scene radius (see shadow_frame.cpp).
 ShadowFrame shadowFrameFor(glm::vec3 center, float radius);
 
-VplInput toGpuInput(const Vpl& vpl);
+// A one-sided surface VPL is uploaded lifted off its surface by twice the near plane: its own
+// surface then lies below every one of its cube faces' near planes instead of edge-on through
+// the eye, so the maps can draw what is nearer than near at the nearest depth (depth clamp)
+// rather than clip it, and a wall closer to the VPL than near still occludes. 2 near is
+// 2e-5 of the scene radius: the VPL's light moves by that much.
+VplInput toGpuInput(const Vpl& vpl, const ShadowFrame& frame);
 
 // Cube faces the VPL's map renders (for the log and the benchmarks; the GPU culls the rest).
 int shadowFacesOf(const Vpl& vpl);

@@ -121,6 +121,7 @@ Result<OwnedPipeline> createGraphicsPipeline(const VulkanContext& ctx, const Gra
     raster.polygonMode = VK_POLYGON_MODE_FILL;
     raster.cullMode = VK_CULL_MODE_NONE;  // both faces reflect and occlude (SPEC §1)
     raster.frontFace = d.frontFace;
+    raster.depthClampEnable = d.depthClamp ? VK_TRUE : VK_FALSE;
     raster.lineWidth = 1.0f;
     VkPipelineMultisampleStateCreateInfo multisample{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
     multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;

@@ -94,6 +94,9 @@ struct GraphicsPipelineDesc {
     bool depthTest = false;
     VkCompareOp depthCompare = VK_COMPARE_OP_LESS;
     VkFrontFace frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+    // Clamp depth to the viewport's range instead of clipping against the near and far planes
+    // (VkPhysicalDeviceFeatures::depthClamp, which irad requires).
+    bool depthClamp = false;
 };
 Result<OwnedPipeline> createGraphicsPipeline(const VulkanContext& ctx, const GraphicsPipelineDesc& desc);
 

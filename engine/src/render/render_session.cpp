@@ -230,7 +230,7 @@ Status RenderSession::Impl::createPasses(const std::vector<Vpl>& vpls) {
         if (!gpu) return gpu.status();
         gpuScene = std::move(*gpu);
     }
-    auto setup = VplSetupPass::create(*ctx, vpls, passes, passStride);
+    auto setup = VplSetupPass::create(*ctx, vpls, passes, passStride, frame);
     if (!setup) return setup.status();
     vplSetup = std::move(*setup);
     auto cameras = GpuBuffer::create(*ctx, sizeof(CameraData) * std::min(passes, kMaxJitters),

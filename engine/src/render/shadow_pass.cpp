@@ -93,6 +93,11 @@ Result<std::unique_ptr<ShadowPass>> ShadowPass::create(const VulkanContext& ctx,
     pd.renderPass = pass->renderPass_.get();
     pd.depthTest = true;
     pd.depthCompare = VK_COMPARE_OP_GREATER;  // nearer is larger
+    // Geometry nearer than the near plane is drawn at the nearest depth instead of clipped: a
+    // wall closer to a VPL than near would otherwise leave a hole in its map through which the
+    // VPL lights what lies behind the wall (shadow.vert; the VPL's own surface is kept below
+    // near by toGpuInput's lift).
+    pd.depthClamp = true;
     auto pipeline = createGraphicsPipeline(ctx, pd);
     if (!pipeline) return pipeline.status();
     pass->pipeline_ = std::move(*pipeline);

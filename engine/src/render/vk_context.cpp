@@ -34,6 +34,7 @@ static std::string missingRequirement(VkPhysicalDevice device) {
     vkGetPhysicalDeviceFeatures2(device, &f);
     if (!f12.shaderOutputLayer) return "shaderOutputLayer (cube faces are layered from the vertex shader)";
     if (!f.features.imageCubeArray) return "imageCubeArray";
+    if (!f.features.depthClamp) return "depthClamp (shadow maps keep occluders nearer than their near plane)";
     return {};
 }
 
@@ -217,6 +218,7 @@ Status VulkanContext::createDevice() {
     VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
     features.pNext = &f12;
     features.features.imageCubeArray = VK_TRUE;
+    features.features.depthClamp = VK_TRUE;
     VkDeviceCreateInfo info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
     info.pNext = &features;
     info.queueCreateInfoCount = 1;

@@ -13,7 +13,8 @@ struct VplSetupPush {
 };
 
 Result<std::unique_ptr<VplSetupPass>> VplSetupPass::create(const VulkanContext& ctx, const std::vector<Vpl>& vpls,
-                                                           uint32_t passes, uint32_t passStride) {
+                                                           uint32_t passes, uint32_t passStride,
+                                                           const ShadowFrame& frame) {
     std::unique_ptr<VplSetupPass> pass(new VplSetupPass());
     pass->count_ = uint32_t(vpls.size());
     pass->passes_ = passes;
@@ -43,7 +44,7 @@ Result<std::unique_ptr<VplSetupPass>> VplSetupPass::create(const VulkanContext& 
     for (uint64_t r = 0; r < records; ++r) in[r] = padding;
     // VPL i goes to pass i % passes, slot i / passes.
     for (size_t i = 0; i < vpls.size(); ++i)
-        in[uint64_t(i % passes) * passStride + i / passes] = toGpuInput(vpls[i]);
+        in[uint64_t(i % passes) * passStride + i / passes] = toGpuInput(vpls[i], frame);
     auto recordBuffer = GpuBuffer::create(ctx, std::max<uint64_t>(1, records) * sizeof(GpuVpl),
                                           VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, false);
     if (!recordBuffer) return recordBuffer.status();

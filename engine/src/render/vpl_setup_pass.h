@@ -11,6 +11,7 @@
 
 #include <vector>
 
+#include "lights/shadow_frame.h"
 #include "lights/vpl.h"
 #include "render/pipeline_builder.h"
 #include "render/vk_memory.h"
@@ -21,8 +22,11 @@ class VplSetupPass {
 public:
     // passStride: GpuVpl records from one pass's start to the next, chosen so that
     // passStride * sizeof(GpuVpl) meets the device's storage-buffer offset alignment.
+    // frame: the shadow maps' near plane, from which each one-sided surface VPL is lifted
+    // (toGpuInput).
     static Result<std::unique_ptr<VplSetupPass>> create(const VulkanContext& ctx, const std::vector<Vpl>& vpls,
-                                                        uint32_t passes, uint32_t passStride);
+                                                        uint32_t passes, uint32_t passStride,
+                                                        const ShadowFrame& frame);
     VplSetupPass(const VplSetupPass&) = delete;
     VplSetupPass& operator=(const VplSetupPass&) = delete;
 
