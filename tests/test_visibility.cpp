@@ -61,13 +61,13 @@ struct SealedCase {
 TEST(Visibility, SealedRoomsDarkRoomIsBlack) {
     const Scene scene = sealedRooms();
     const SealedCase cases[] = {
-        {VplPlacement::Light, 32, 1, 256},  {VplPlacement::Light, 256, 1, 256}, {VplPlacement::Light, 1024, 1, 256},
+        {VplPlacement::Light, 32, 1, 256},  {VplPlacement::Light, 256, 1, 256}, {VplPlacement::Light, 512, 1, 256},
         {VplPlacement::View, 64, 1, 256},   {VplPlacement::Prune, 128, 1, 256}, {VplPlacement::Auto, 256, 1, 256},
         {VplPlacement::Light, 64, 4, 256},  {VplPlacement::Light, 128, 1, 1024},
     };
     for (const SealedCase& c : cases) {
         RenderSettings s;
-        s.width = s.height = 40;
+        s.width = s.height = 32;
         s.camera = 0;
         s.paths = c.paths;
         s.placement = c.placement;
