@@ -18,6 +18,8 @@
 #include "irad/reference.h"
 #include "irad/renderer.h"
 #include "irad/scene.h"
+#include "irad/session.h"
+#include "irad/visibility_oracle.h"
 #include "render/camera_setup.h"
 #include "render_helpers.h"
 #include "scene/scene_geometry.h"
@@ -32,10 +34,7 @@ RenderSettings small(uint32_t size, uint32_t paths, float clamp) {
     RenderSettings s;
     s.width = s.height = size;
     s.paths = paths;
-    // 256: the shadow maps' own bias (no depth slack, so a little contact shadow at concave
-    // edges: 0.7 % of the Cornell box's light at 256, measured against the visibility oracle)
-    // stays well inside the 1 % the compensated mean is held to.
-    s.shadowResolution = 256;
+    s.shadowResolution = 128;
     s.clamp = clamp;
     return s;
 }
@@ -105,8 +104,14 @@ TEST(ClampCompensation, RecoversTheReferenceMeanOnTheCornellBox) {
     for (ClampKind kind : {ClampKind::GeometryTerm, ClampKind::Distance}) {
         RenderSettings s = small(32, 1024, 0.3f);
         s.clampKind = kind;
-        Image clamped = test::renderOrFail(scene, s);
-        ASSERT_FALSE(clamped.rgba.empty());
+        // The clamped estimator with ray-traced visibility (the oracle of the render's own VPLs):
+        // the compensation traces its gather paths' VPL sums the same way, so what this holds to
+        // 1 % is the compensation alone, not the shadow maps' bias (irad/visibility_oracle.h).
+        auto session = test::sharedRenderer().beginSession(scene, s);
+        ASSERT_TRUE(session.ok()) << session.message();
+        auto oracle = renderVisibilityOracle(**session);
+        ASSERT_TRUE(oracle.ok()) << oracle.message();
+        Image clamped = *oracle;
         CompensationStats stats;
         auto compensation = renderClampCompensation(scene, s, {}, &stats);
         ASSERT_TRUE(compensation.ok()) << compensation.message();

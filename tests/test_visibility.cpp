@@ -148,3 +148,20 @@ TEST(Visibility, CornellShadowErrorShrinksWithTheTexel) {
 
 }  // namespace
 }  // namespace irad
+
+namespace irad {
+namespace {
+
+// `irad render --oracle` writes the oracle beside the render and prints the shadow maps' error.
+TEST(Visibility, RenderWritesTheOracleAndItsError) {
+    const std::string out = test::outputPath("oracle_render.exr"), oracle = test::outputPath("oracle.exr");
+    std::remove(oracle.c_str());
+    test::CommandResult r = test::runIrad("render builtin:sealed-rooms --camera 1 --width 24 --height 24 --paths 32 -o " +
+                                          out + " --oracle " + oracle);
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_TRUE(test::fileExists(oracle));
+    EXPECT_TRUE(test::contains(r.output, "visibility: relRMSE_lit ")) << r.output;
+}
+
+}  // namespace
+}  // namespace irad
