@@ -28,3 +28,22 @@ target_compile_options(irad_engine PRIVATE -Wall -Wextra -Wno-missing-field-init
 # irad calls Vulkan through its own loaded pointers (render/vk_dispatch.h), so that a host's
 # loader can be used and irad's symbols never clash with the host's.
 target_compile_definitions(irad_engine PRIVATE VK_NO_PROTOTYPES)
+
+# irad's version and a hash of the engine's code, for the identity of a shard's part
+# (irad/shard.h: iradVersion()).
+file(GLOB_RECURSE IRAD_ENGINE_CODE CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/*.h ${CMAKE_CURRENT_SOURCE_DIR}/include/*.h
+  ${PROJECT_SOURCE_DIR}/shaders/*.comp ${PROJECT_SOURCE_DIR}/shaders/*.vert ${PROJECT_SOURCE_DIR}/shaders/*.frag
+  ${PROJECT_SOURCE_DIR}/shaders/*.glsl)
+string(REPLACE ";" "|" IRAD_ENGINE_CODE_ARG "${IRAD_ENGINE_CODE}")
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/irad_engine_version.h
+  COMMAND ${CMAKE_COMMAND} "-DSOURCES=${IRAD_ENGINE_CODE_ARG}" -DROOT=${PROJECT_SOURCE_DIR}
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/irad_engine_version.h
+          -P ${PROJECT_SOURCE_DIR}/cmake/EngineCodeVersion.cmake
+  DEPENDS ${IRAD_ENGINE_CODE} ${PROJECT_SOURCE_DIR}/cmake/EngineCodeVersion.cmake
+  COMMENT "Hashing the engine's sources"
+  VERBATIM)
+target_sources(irad_engine PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated/irad_engine_version.h)
+target_include_directories(irad_engine PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_compile_definitions(irad_engine PRIVATE IRAD_VERSION="${PROJECT_VERSION}")

@@ -102,6 +102,8 @@ struct DeviceOptions {
 
 struct HostDevice;  // irad/host_device.h
 struct DynamicSettings;  // irad/dynamic.h
+struct Shard;  // irad/shard.h
+struct RenderPart;
 class DynamicRenderer;
 
 // Standalone, owns a Vulkan instance and device (and everything created on them) for its
@@ -120,6 +122,15 @@ public:
     // Renders the scene; the image is the resolved accumulation (radiance, coverage alpha).
     Result<Image> render(const Scene& scene, const RenderSettings& settings,
                          RenderStats* stats = nullptr, const ProgressCallback& progress = {});
+
+    // Renders shard `shard` of the render `settings` describes (irad/shard.h): the whole walk,
+    // then only this shard's passes; the part is the unnormalised accumulation with what the
+    // resolve needs. The shards' parts, summed, resolve to the image render() gives.
+    Result<RenderPart> renderPart(const Scene& scene, const RenderSettings& settings, Shard shard,
+                                  RenderStats* stats = nullptr, const ProgressCallback& progress = {});
+    // The renderer's resolve (the same compute shader render() ends with) applied to a part, or
+    // to a sum of all of a render's parts (sumParts): the image.
+    Result<Image> resolvePart(const RenderPart& part);
 
     // Walks the scene and prepares its passes without rendering any (irad/session.h).
     Result<std::unique_ptr<class RenderSession>> beginSession(const Scene& scene, const RenderSettings& settings,

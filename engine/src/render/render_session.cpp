@@ -57,6 +57,25 @@ Status checkSettings(const RenderSettings& s, const VulkanContext& ctx) {
     return {};
 }
 
+// FNV-1a over every field of every VPL, in walk order: equal only for the same walk.
+uint64_t hashVpls(const std::vector<Vpl>& vpls) {
+    uint64_t h = 0xcbf29ce484222325ULL;
+    auto mix = [&h](const void* data, size_t size) {
+        const auto* b = static_cast<const unsigned char*>(data);
+        for (size_t i = 0; i < size; ++i) h = (h ^ b[i]) * 0x100000001b3ULL;
+    };
+    for (const Vpl& v : vpls) {
+        const float f[11] = {v.position.x, v.position.y, v.position.z, v.normal.x, v.normal.y, v.normal.z,
+                             v.power.x,    v.power.y,    v.power.z,    v.cosInner, v.cosOuter};
+        const uint32_t u[3] = {uint32_t(v.kind), v.level, v.doubleSided ? 1u : 0u};
+        mix(f, sizeof f);
+        mix(u, sizeof u);
+    }
+    const uint64_t n = vpls.size();
+    mix(&n, sizeof n);
+    return h;
+}
+
 LightKinds lightKindsOf(const std::vector<Vpl>& vpls) {
     LightKinds k;
     for (const Vpl& v : vpls) {
@@ -159,6 +178,16 @@ Result<std::unique_ptr<RenderSession::Impl>> RenderSession::Impl::prepare(const 
 Result<std::unique_ptr<RenderSession>> RenderSession::Impl::begin(const VulkanContext& ctx, const Scene& scene,
                                                                   const RenderSettings& settings,
                                                                   const ProgressCallback& progress) {
+    auto impl = walkAndCreate(ctx, scene, settings, progress, nullptr);
+    if (!impl) return impl.status();
+    return std::make_unique<RenderSession>(std::move(*impl));
+}
+
+Result<std::unique_ptr<RenderSession::Impl>> RenderSession::Impl::walkAndCreate(const VulkanContext& ctx,
+                                                                                const Scene& scene,
+                                                                                const RenderSettings& settings,
+                                                                                const ProgressCallback& progress,
+                                                                                const Shard* shard) {
     auto start = Clock::now();
     auto prepared = prepare(ctx, scene, settings);
     if (!prepared) return prepared.status();
@@ -183,9 +212,10 @@ Result<std::unique_ptr<RenderSession>> RenderSession::Impl::begin(const VulkanCo
     describeWalk(*m.geometry, lights, walk, settings, m.stats.log);
     for (std::string& line : placed.log) m.stats.log.lines.push_back(std::move(line));
     m.stats.log.lines.push_back("camera: " + m.camera.description);
-    if (Status s = m.createPasses(walk.vpls); !s) return s;
+    if (Status s = m.createPasses(walk.vpls, shard); !s) return s;
+    if (shard) m.stats.vplCount = m.vplCount;
     m.stats.totalSeconds = secondsSince(start);
-    return std::make_unique<RenderSession>(std::move(impl));
+    return impl;
 }
 
 Result<std::unique_ptr<RenderSession>> RenderSession::Impl::beginWithVpls(const VulkanContext& ctx, const Scene& scene,
@@ -208,20 +238,75 @@ Result<std::unique_ptr<RenderSession>> RenderSession::Impl::beginWithVpls(const 
     return std::make_unique<RenderSession>(std::move(impl));
 }
 
-Status RenderSession::Impl::createPasses(const std::vector<Vpl>& vpls) {
-    vplCount = vpls.size();
-    batch = batchSizeFor(settings, *ctx, vpls.size());
-    passes = std::max<uint32_t>(kMinPasses, uint32_t((vpls.size() + batch - 1) / batch));
+uint32_t RenderSession::Impl::passCountFor(const VulkanContext& ctx, const RenderSettings& settings, uint64_t vpls) {
+    const uint32_t b = std::max<uint32_t>(1, batchSizeFor(settings, ctx, size_t(vpls)));
+    return std::max<uint32_t>(kMinPasses, uint32_t((vpls + b - 1) / b));
+}
+
+Status RenderSession::Impl::createPasses(const std::vector<Vpl>& allVpls, const Shard* shardOfRender) {
+    if (shardOfRender) {
+        if (shardOfRender->count < 1 || shardOfRender->index >= shardOfRender->count)
+            return Status::failure("shard " + std::to_string(shardOfRender->index) + "/" +
+                                   std::to_string(shardOfRender->count) + " does not exist");
+        shard = *shardOfRender;
+        vplSetHash = hashVpls(allVpls);
+    }
+    totalVplCount = allVpls.size();
+    // The whole render's passes, batch and order decide everything below; a shard takes a slice.
+    batch = batchSizeFor(settings, *ctx, allVpls.size());
+    totalPasses = passCountFor(*ctx, settings, allVpls.size());
     passStride = passStrideFor(batch, *ctx);
     // Passes run in van der Corput order (0, P/2, P/4, 3P/4, ...): the first k of them are spread
     // evenly over the passes, whose VPL counts and levels differ slightly, so a partial
     // accumulation stays an even sample of all VPLs.
-    order.resize(passes);
-    for (uint32_t p = 0; p < passes; ++p) order[p] = p;
-    std::stable_sort(order.begin(), order.end(),
+    std::vector<uint32_t> renderOrder(totalPasses);
+    for (uint32_t p = 0; p < totalPasses; ++p) renderOrder[p] = p;
+    std::stable_sort(renderOrder.begin(), renderOrder.end(),
                      [](uint32_t a, uint32_t b) { return RadicalInverse(0, a) < RadicalInverse(0, b); });
+    firstPass = uint32_t(uint64_t(totalPasses) * shard.index / shard.count);
+    const uint32_t endPass = uint32_t(uint64_t(totalPasses) * (shard.index + 1) / shard.count);
+    passes = endPass - firstPass;
+    // The shard's passes in the whole render's order, each with the jitter of its step there.
+    order.clear();
+    cameraOf.clear();
+    for (uint32_t step = 0; step < totalPasses; ++step)
+        if (renderOrder[step] >= firstPass && renderOrder[step] < endPass) {
+            order.push_back(renderOrder[step] - firstPass);
+            cameraOf.push_back(step % kMaxJitters);
+        }
+    rendersLastPass = renderOrder.back() >= firstPass && renderOrder.back() < endPass;
+    // VPL i is in pass i % P, slot i / P. The shard's list puts the VPL of its pass q, slot s at
+    // q + s * passes, where the upload (VPL j in pass j % passes, slot j / passes) finds it in
+    // the same slot: the pass's interleaving classes stay the whole render's. The list is dense,
+    // since the passes holding one VPL more than the others are the first V mod P.
+    std::vector<Vpl> sliced;
+    if (shard.count > 1) {
+        for (uint64_t s = 0;; ++s) {
+            const size_t before = sliced.size();
+            for (uint32_t q = 0; q < passes; ++q) {
+                const uint64_t i = uint64_t(firstPass + q) + s * totalPasses;
+                if (i < allVpls.size()) sliced.push_back(allVpls[i]);
+            }
+            if (sliced.size() == before) break;
+        }
+    }
+    const std::vector<Vpl>& vpls = shard.count > 1 ? sliced : allVpls;
+    vplCount = vpls.size();
+    if (shardOfRender) {
+        stats.log.lines.push_back("shard: " + std::to_string(shard.index) + "/" + std::to_string(shard.count) +
+                                  ": passes " + std::to_string(firstPass) + ".." + std::to_string(endPass) + " (" +
+                                  std::to_string(passes) + " of " + std::to_string(totalPasses) + "), " +
+                                  std::to_string(vplCount) + " of " + std::to_string(totalVplCount) + " VPLs");
+        if (passes == 0) {
+            stats.log.lines.push_back("warning: this render has " + std::to_string(totalPasses) +
+                                      " passes, the unit a shard takes, so with " + std::to_string(shard.count) +
+                                      " shards some have none: this part is empty (zero); at most " +
+                                      std::to_string(totalPasses) + " shards do work");
+            return {};  // nothing to draw: no GPU resources (renderPart writes the zero part)
+        }
+    }
     frame = shadowFrameFor(geometry->center(), geometry->radius());
-    LightKinds kinds = lightKindsOf(vpls);
+    LightKinds kinds = lightKindsOf(allVpls);
     const VkDeviceSize passBytes = VkDeviceSize(passStride) * sizeof(GpuVpl);
 
     if (!gpuScene) {  // beginWithVpls may share one
@@ -232,7 +317,7 @@ Status RenderSession::Impl::createPasses(const std::vector<Vpl>& vpls) {
     auto setup = VplSetupPass::create(*ctx, vpls, passes, passStride);
     if (!setup) return setup.status();
     vplSetup = std::move(*setup);
-    auto cameras = GpuBuffer::create(*ctx, sizeof(CameraData) * std::min(passes, kMaxJitters),
+    auto cameras = GpuBuffer::create(*ctx, sizeof(CameraData) * std::min(totalPasses, kMaxJitters),
                                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
     if (!cameras) return cameras.status();
     cameraBuffer = std::move(*cameras);
@@ -266,7 +351,7 @@ Status RenderSession::Impl::createPasses(const std::vector<Vpl>& vpls) {
     qpInfo.queryCount = 3 * kPassesPerSubmit;
     IRAD_VK_TRY(vkCreateQueryPool(ctx->device(), &qpInfo, nullptr, &queryPool));
 
-    push.emissionWeight = 1.0f / float(passes);
+    push.emissionWeight = 1.0f / float(totalPasses);
     push.texelAngle = 2.0f / float(settings.shadowResolution);
     push.invFar = frame.invFar;
     push.nearPlane = frame.nearPlane;
@@ -325,7 +410,7 @@ RenderSession::Impl::~Impl() {
 
 void RenderSession::Impl::writeCameras() {
     auto* out = static_cast<CameraData*>(cameraBuffer.mapped());
-    uint32_t n = std::min(passes, kMaxJitters);
+    uint32_t n = std::min(totalPasses, kMaxJitters);
     for (uint32_t p = 0; p < n; ++p) {
         // Halton (2, 3) points: the passes sample the pixel area evenly, so edges converge to the
         // box-filtered pixel average (SPEC §1); pass 0 sits at the pixel centre.
@@ -355,9 +440,9 @@ void RenderSession::Impl::recordPassRange(VkCommandBuffer target, uint32_t first
         if (timestamps) vkCmdWriteTimestamp(target, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queryPool, 3 * b);
         shadow->record(target, *gpuScene, offset, vpls, frame);
         if (timestamps) vkCmdWriteTimestamp(target, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queryPool, 3 * b + 1);
-        gbuffer->record(target, *gpuScene, step % kMaxJitters);
+        gbuffer->record(target, *gpuScene, cameraOf[step]);
         push.vplCount = vpls;
-        push.classOffset = pass;
+        push.classOffset = firstPass + pass;
         shading->record(target, push, offset);
         if (timestamps) vkCmdWriteTimestamp(target, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queryPool, 3 * b + 2);
     }

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "irad/session.h"
+#include "irad/shard.h"
 #include "lights/shadow_frame.h"
 #include "render/camera_setup.h"
 #include "render/gbuffer_pass.h"
@@ -22,6 +23,11 @@ struct RenderSession::Impl {
                                                  const RenderSettings& settings);
     static Result<std::unique_ptr<RenderSession>> begin(const VulkanContext& ctx, const Scene& scene,
                                                         const RenderSettings& settings, const ProgressCallback& progress);
+    // begin()'s walk and passes. With a shard, only that shard's passes (irad/shard.h) are made,
+    // and the walk's VPLs are hashed (vplSetHash) for the part's identity.
+    static Result<std::unique_ptr<Impl>> walkAndCreate(const VulkanContext& ctx, const Scene& scene,
+                                                       const RenderSettings& settings, const ProgressCallback& progress,
+                                                       const Shard* shard);
     // Begins a session on VPLs the caller made instead of a walk (the dynamic renderer's
     // frames, irad/dynamic.h): the scene is drawn and shaded with exactly these VPLs. With
     // `gpuScene` given, the session draws that scene instead of uploading its own (it must
@@ -36,7 +42,11 @@ struct RenderSession::Impl {
                                                                 uint64_t jitterOffset = 0);
     ~Impl();
 
-    Status createPasses(const std::vector<Vpl>& vpls);
+    // The passes a session of `vpls` VPLs with these settings has on this device.
+    static uint32_t passCountFor(const VulkanContext& ctx, const RenderSettings& settings, uint64_t vpls);
+
+    // The passes of all `vpls`; only `shard`'s of them are rendered, uploaded and counted.
+    Status createPasses(const std::vector<Vpl>& vpls, const Shard* shard = nullptr);
     void writeCameras();
     uint32_t vplsInPass(uint32_t pass) const;
     void recordPassRange(VkCommandBuffer target, uint32_t first, uint32_t n, bool timestamps);
@@ -59,6 +69,16 @@ struct RenderSession::Impl {
     uint64_t vplCount = 0;
     uint32_t batch = 1, passes = 1, passStride = 1, done = 0;
     std::vector<uint32_t> order;  // passes in the order they are rendered
+    // Sharded (irad/shard.h): this session's passes 0 .. passes - 1 are the render's passes
+    // firstPass .. firstPass + passes - 1 of totalPasses; cameraOf[step] is the jitter (camera
+    // buffer entry) the whole render gives the pass it renders at that step. Unsharded:
+    // firstPass 0, totalPasses = passes, cameraOf[step] = step mod the jitters.
+    Shard shard;
+    uint32_t totalPasses = 1, firstPass = 0;
+    uint64_t totalVplCount = 0;
+    uint64_t vplSetHash = 0;  // of all the walk's VPLs, for a shard's part (0 otherwise)
+    std::vector<uint32_t> cameraOf;
+    bool rendersLastPass = true;  // holds the pass the whole render draws last (its G-buffer)
     uint64_t jitterOffset = 0;    // see beginWithVpls
     bool setupRecorded = false;
     std::shared_ptr<GpuScene> gpuScene;  // shared between the frames of a dynamic rendering

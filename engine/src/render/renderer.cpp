@@ -7,7 +7,9 @@
 #include "irad/dynamic.h"
 #include "irad/host_device.h"
 #include "irad/session.h"
+#include "irad/shard.h"
 #include "render/dynamic_renderer_impl.h"
+#include "render/render_part.h"
 #include "render/render_session_impl.h"
 #include "render/vk_context.h"
 
@@ -51,6 +53,18 @@ Result<std::unique_ptr<RenderSession>> Renderer::beginSession(const Scene& scene
                                " paths (lower --paths or --max-vpls)");
     }
 }
+
+Result<RenderPart> Renderer::renderPart(const Scene& scene, const RenderSettings& settings, Shard shard,
+                                        RenderStats* stats, const ProgressCallback& progress) {
+    try {
+        return renderPartOn(*impl_->ctx, scene, settings, shard, stats, progress);
+    } catch (const std::bad_alloc&) {
+        return Status::failure(scene.source + ": not enough memory for " + std::to_string(settings.paths) +
+                               " paths (lower --paths or --max-vpls)");
+    }
+}
+
+Result<Image> Renderer::resolvePart(const RenderPart& part) { return resolvePartOn(*impl_->ctx, part); }
 
 Result<std::unique_ptr<DynamicRenderer>> Renderer::beginDynamic(const Scene& scene, const DynamicSettings& settings) {
     return DynamicRenderer::Impl::create(*impl_->ctx, scene, settings);

@@ -16,6 +16,14 @@ struct ResolvePush {
 Result<std::unique_ptr<ResolvePass>> ResolvePass::create(const VulkanContext& ctx, const GpuImage& accumulation,
                                                          const GpuImage& emission, const GBufferPass& gbuffer,
                                                          uint32_t interleave) {
+    return create(ctx, accumulation, emission, {gbuffer.target(0), gbuffer.target(1), gbuffer.target(2), gbuffer.target(3)},
+                  interleave);
+}
+
+Result<std::unique_ptr<ResolvePass>> ResolvePass::create(const VulkanContext& ctx, const GpuImage& accumulation,
+                                                         const GpuImage& emission,
+                                                         const std::array<VkImageView, 4>& gbufferTargets,
+                                                         uint32_t interleave) {
     std::unique_ptr<ResolvePass> pass(new ResolvePass());
     pass->width_ = accumulation.desc().width;
     pass->height_ = accumulation.desc().height;
@@ -60,7 +68,7 @@ Result<std::unique_ptr<ResolvePass>> ResolvePass::create(const VulkanContext& ct
     writeBufferDescriptors(ctx, pass->set_.set, 1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, buffers, 2);
     VkDescriptorImageInfo targets[4];
     for (int i = 0; i < 4; ++i)
-        targets[i] = {pass->sampler_.get(), gbuffer.target(i), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+        targets[i] = {pass->sampler_.get(), gbufferTargets[size_t(i)], VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     writeImageDescriptors(ctx, pass->set_.set, 3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, targets, 4);
     VkDescriptorImageInfo emissionImage{VK_NULL_HANDLE, emission.view(), VK_IMAGE_LAYOUT_GENERAL};
     writeImageDescriptors(ctx, pass->set_.set, 7, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, &emissionImage, 1);

@@ -4,6 +4,8 @@
 // descriptor set and buffers.
 #pragma once
 
+#include <array>
+
 #include "irad/image.h"
 #include "render/gbuffer_pass.h"
 #include "render/pipeline_builder.h"
@@ -15,6 +17,12 @@ class ResolvePass {
 public:
     static Result<std::unique_ptr<ResolvePass>> create(const VulkanContext& ctx, const GpuImage& accumulation,
                                                        const GpuImage& emission, const GBufferPass& gbuffer,
+                                                       uint32_t interleave);
+    // The same on G-buffer targets given as views (position, normal, albedo, emission), in
+    // SHADER_READ_ONLY_OPTIMAL: a sum of shards' parts resolved without a session (irad/shard.h).
+    static Result<std::unique_ptr<ResolvePass>> create(const VulkanContext& ctx, const GpuImage& accumulation,
+                                                       const GpuImage& emission,
+                                                       const std::array<VkImageView, 4>& gbufferTargets,
                                                        uint32_t interleave);
     ResolvePass(const ResolvePass&) = delete;
     ResolvePass& operator=(const ResolvePass&) = delete;
