@@ -17,6 +17,7 @@ const char* kMainUsage =
     "  compare    error of an image against a reference (SPEC section 3)\n"
     "  bench      speed versus accuracy: sweep the settings, measure, plot, pick a target error\n"
     "  animate    frames of an animated scene over time (Keller's dynamic instant radiosity)\n"
+    "  merge      sum the parts of a sharded render (render --shard k/K) into its image\n"
     "Run 'irad <command> --help' for a command's options.\n";
 
 const char* kRenderUsage =
@@ -53,6 +54,8 @@ const char* kRenderUsage =
     "                      rows at this image size are used, else those of the CSV's largest size\n"
     "  --bench-csv FILE    the CSV for --target-error (default: the CSV of the latest 'irad bench'\n"
     "                      of this scene, kept in the cache directory; see 'irad bench --help')\n"
+    "  --shard k/K         render only shard k (0 <= k < K) of K into -o PART.exr, for 'irad merge'\n"
+    "                      (docs/cluster.md)\n"
     "  --validation        enable the Vulkan validation layer (also IRAD_VALIDATION=1)\n";
 
 const char* kReferenceUsage =
@@ -168,6 +171,12 @@ std::string parseRender(const std::vector<std::string>& args, RenderOptions& out
              return std::string();
          }},
         {"--bench-csv", [&](const std::string& v) { out.benchCsv = v; return std::string(); }},
+        {"--shard", [&](const std::string& v) {
+             auto k = parseShard(v);
+             if (!k) return k.message();
+             out.shard = *k;
+             return std::string();
+         }},
     };
     for (auto& [name, handler] : tradeOffOptions(s)) options[name] = chosen(name, handler);
     std::map<std::string, std::function<void()>> flags{{"--validation", [&] { out.validation = true; }}};
@@ -184,6 +193,11 @@ std::string parseRender(const std::vector<std::string>& args, RenderOptions& out
     if (!out.benchCsv.empty() && !out.targetError) return "--bench-csv needs --target-error";
     if (!outputGiven && !out.scene.empty() && out.scene.rfind("builtin:", 0) != 0)
         return "render needs -o OUT.exr when a scene file is given";
+    if (out.shard && !outputGiven) return "--shard needs -o PART.exr (the part's file)";
+    if (out.shard && !out.png.empty())
+        return "--shard writes a part, not an image: give --png to 'irad merge' instead";
+    if (out.shard && out.compensateSpp > 0)
+        return "--shard cannot be combined with --compensate (the compensation is not split into parts)";
     return {};
 }
 

@@ -10,6 +10,7 @@
 
 #include "irad/reference.h"
 #include "irad/renderer.h"
+#include "irad/shard.h"
 
 namespace irad::cli {
 
@@ -28,6 +29,8 @@ struct RenderOptions {
     // --compensate SPP: add Kollig & Keller's compensation of the clamp, traced with SPP gather
     // paths per pixel (0: none).
     uint32_t compensateSpp = 0;
+    // --shard k/K: render only shard k of K into a part file for `irad merge` (irad/shard.h).
+    std::optional<Shard> shard;
 };
 
 struct ReferenceOptions {

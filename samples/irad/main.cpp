@@ -17,6 +17,7 @@
 #include "irad/reference.h"
 #include "irad/renderer.h"
 #include "irad/scene.h"
+#include "merge.h"
 #include "progress_bar.h"
 #include "reference_cache.h"
 #include "scene_source.h"
@@ -141,6 +142,7 @@ int runRender(const std::vector<std::string>& args) {
     device.validation = opt.validation || validationFromEnvironment();
     auto renderer = Renderer::create(device);
     if (!renderer) return fail(renderer.message());
+    if (opt.shard) return cli::renderShard(**renderer, *scene, opt, loadSeconds);
     cli::ProgressBar bar;
     RenderStats stats;
     auto image = (*renderer)->render(*scene, opt.settings, &stats,
@@ -254,5 +256,6 @@ static int runCommandLine(int argc, char** argv) {
     if (command == "compare") return runCompare(args);
     if (command == "bench") return runBench(args);
     if (command == "animate") return irad::cli::runAnimate(args);
+    if (command == "merge") return irad::cli::runMerge(args);
     return usageError("unknown command '" + command + "'", irad::cli::kMainUsage);
 }
