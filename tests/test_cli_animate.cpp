@@ -129,6 +129,41 @@ TEST(CliAnimate, StaticSceneConvergesToTheRenderWithTheSamePaths) {
     for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(e->meanRatioLit[size_t(ch)], 1.0, 0.03) << "channel " << ch;
 }
 
+// --frame-range a:b renders frames a .. b-1 only, each as the whole run shows it: frame k's image
+// is the mean of frames k-H+1 .. k, each of which depends only on its frame number (its
+// generation of paths, its jitters, its scene time), so starting H-1 frames before a is enough.
+// The animated box moves in every frame, so a range that skipped that warm-up, or took another
+// generation of paths or other jitters, would differ at once. The same frames are the same
+// float operations: the values are equal up to a few float roundings (measured: equal).
+TEST(CliAnimate, FrameRangeShowsWhatTheWholeRunShows) {
+    const std::string dir = freshDirectory("animate_range");
+    const std::string args = std::string("animate builtin:animated-cornell-box ") + kTiny + " --frames 9 --history 3";
+    CommandResult full = runIrad(args + " -o " + dir + "/full_%d.exr");
+    ASSERT_EQ(full.exitCode, 0) << full.output;
+    CommandResult range = runIrad(args + " --frame-range 5:8 -o " + dir + "/range_%d.exr");
+    ASSERT_EQ(range.exitCode, 0) << range.output;
+    CommandResult head = runIrad(args + " --frame-range 0:2 -o " + dir + "/head_%d.exr");
+    ASSERT_EQ(head.exitCode, 0) << head.output;
+    std::set<std::string> expected;
+    for (int k = 0; k < 9; ++k) expected.insert("full_" + std::to_string(k) + ".exr");
+    for (int k : {5, 6, 7}) expected.insert("range_" + std::to_string(k) + ".exr");
+    for (int k : {0, 1}) expected.insert("head_" + std::to_string(k) + ".exr");
+    EXPECT_EQ(filesIn(dir), expected);
+    EXPECT_NE(range.output.find("frames 3 .. 4 are rendered to fill the history"), std::string::npos) << range.output;
+    EXPECT_NE(range.output.find("summary: 3 frames"), std::string::npos) << range.output;
+    auto same = [&](const std::string& a, const std::string& b) {
+        auto m = irad::compareImages(readOrFail(dir + "/" + a), readOrFail(dir + "/" + b));
+        EXPECT_TRUE(m.ok());
+        return m.ok() ? m->relRmse : 1e9;
+    };
+    for (int k : {5, 6, 7})
+        EXPECT_LE(same("range_" + std::to_string(k) + ".exr", "full_" + std::to_string(k) + ".exr"), 1e-6) << k;
+    for (int k : {0, 1})
+        EXPECT_LE(same("head_" + std::to_string(k) + ".exr", "full_" + std::to_string(k) + ".exr"), 1e-6) << k;
+    // Consecutive frames do differ (the test would see a range that showed the wrong frame).
+    EXPECT_GT(same("full_6.exr", "full_5.exr"), 1e-2);
+}
+
 namespace {
 
 // A usage error (2) prints "irad: <reason>" first, then the usage; any other failure (1) ends
@@ -172,6 +207,11 @@ TEST(CliAnimate, BadValuesAreClearErrors) {
     expectFailure("--sampler hammersley", {"hammersley", "sequence"}, 2);
     expectFailure("--sampler sobol", {"sobol"}, 2);
     expectFailure("--paths 16", {"unknown option '--paths'"}, 2);
+    expectFailure("--frame-range 4:4", {"--frame-range", "'4:4'"}, 2);
+    expectFailure("--frame-range 5:2", {"--frame-range", "'5:2'"}, 2);
+    expectFailure("--frame-range 3", {"--frame-range", "'3'"}, 2);
+    expectFailure("--frame-range -1:3", {"--frame-range"}, 2);
+    expectFailure("--frames 10 --frame-range 8:11", {"--frame-range 8:11", "--frames 10"}, 2);
     CommandResult noValue = runIrad("animate -o " + dir + "/e_%d.exr --frames");
     EXPECT_EQ(noValue.exitCode, 2);
     EXPECT_EQ(noValue.output.rfind("irad: --frames needs a value\n", 0), 0u) << noValue.output;

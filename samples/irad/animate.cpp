@@ -30,6 +30,9 @@ const char* kAnimateUsage =
     "  --frames F          frames to render (default 48)\n"
     "  --fps R             frames per second of scene time (default 24)\n"
     "  --start T           scene time of the first frame, seconds >= 0 (default 0)\n"
+    "  --frame-range a:b   write only frames a .. b-1 (0 <= a < b <= F), each as the whole run shows\n"
+    "                      it: rendering starts H - 1 frames before a to fill the history (for\n"
+    "                      splitting an animation over jobs; docs/cluster.md)\n"
     "  --paths-per-frame M light paths re-traced each frame (default 16)\n"
     "  --history H         frames superposed; 0: l_max (default 0)\n"
     "  --width W --height H  image size (default 512 x 512)\n"
@@ -51,6 +54,20 @@ std::string positiveNumber(const char* name, float& to, bool zeroAllowed, const 
     if (!parseFloat(value, v) || v < 0 || (!zeroAllowed && v == 0))
         return std::string(name) + " expects a number " + (zeroAllowed ? ">= 0" : "> 0") + ", got '" + value + "'";
     to = v;
+    return {};
+}
+
+// "a:b" with 0 <= a < b.
+std::string parseFrameRange(const std::string& value, AnimateOptions& out) {
+    const std::string what = "--frame-range expects a:b with 0 <= a < b (frames a .. b-1), got '" + value + "'";
+    const size_t colon = value.find(':');
+    if (colon == std::string::npos) return what;
+    long long a, b;
+    if (!parseInteger(value.substr(0, colon), 0, 1000000, a) || !parseInteger(value.substr(colon + 1), 1, 1000000, b) ||
+        a >= b)
+        return what;
+    out.firstFrame = uint32_t(a);
+    out.endFrame = uint32_t(b);
     return {};
 }
 
@@ -86,6 +103,7 @@ std::string parseAnimate(const std::vector<std::string>& args, AnimateOptions& o
         {"--start", [&](const std::string& v) { return positiveNumber("--start", out.start, true, v); }},
         {"--paths-per-frame", [&](const std::string& v) { return integerOption("--paths-per-frame", 1, 10000000, [&](long long x) { d.pathsPerFrame = uint32_t(x); }, v); }},
         {"--history", [&](const std::string& v) { return integerOption("--history", 0, 100000, [&](long long x) { d.framesOfHistory = uint32_t(x); }, v); }},
+        {"--frame-range", [&](const std::string& v) { return parseFrameRange(v, out); }},
     };
     for (const std::string& name : kRenderOptions)
         options[name] = [&renderArgs, name](const std::string& v) {
@@ -103,6 +121,9 @@ std::string parseAnimate(const std::vector<std::string>& args, AnimateOptions& o
         return "--sampler hammersley is a point set, not a sequence: animate needs halton, scrambled or random";
     if (positionals.size() > 1) return "animate takes one scene, got '" + positionals[1] + "' too";
     if (!positionals.empty()) out.scene = positionals[0];
+    if (out.endFrame > out.frames)
+        return "--frame-range " + std::to_string(out.firstFrame) + ":" + std::to_string(out.endFrame) +
+               " ends after the last frame (--frames " + std::to_string(out.frames) + ")";
     if (out.output.empty()) return "animate needs -o OUT_%04d.exr (a file pattern with the frame number)";
     if (std::string e = checkPattern("-o", out.output); !e.empty()) return e;
     if (!out.png.empty())
@@ -140,15 +161,30 @@ int runAnimate(const std::vector<std::string>& args) {
                  animationDuration(*scene), m, f, static_cast<unsigned long long>(uint64_t(m) * f), dyn.maxLevel(),
                  dyn.meanAlbedo(), (*renderer)->deviceName().c_str());
 
+    // --frame-range a:b: the image of frame a is the mean of frames a - H + 1 .. a, so rendering
+    // starts there (frames before a are rendered for the history, not written).
+    const uint32_t first = opt.endFrame ? opt.firstFrame : 0, end = opt.endFrame ? opt.endFrame : opt.frames;
+    const uint32_t warmup = std::min(first, f > 0 ? f - 1 : 0), from = first - warmup;
+    if (from > 0) dyn.restartAt(from);
+    if (opt.endFrame)
+        std::fprintf(stderr, "animate: --frame-range %u:%u: frames %u .. %u are rendered to fill the history of "
+                             "frame %u (not written), then frames %u .. %u written\n",
+                     first, end, from, first > 0 ? first - 1 : 0, first, first, end - 1);
+    const uint32_t written = end - first;
     const auto start = std::chrono::steady_clock::now();
     double renderSum = 0, renderMin = 1e300, renderMax = 0;
     uint64_t replacedSum = 0;
-    for (uint32_t k = 0; k < opt.frames; ++k) {
+    for (uint32_t k = from; k < end; ++k) {
         const auto frameStart = std::chrono::steady_clock::now();
         const double t = double(opt.start) + double(k) / double(opt.fps);
         FrameStats st;
         auto image = dyn.renderFrame(t, &st);
         if (!image) return report(1, "frame " + std::to_string(k) + ": " + image.message());
+        if (k < first) {
+            std::fprintf(stderr, "frame %u/%u t %.4f s: history only (%.3f s)\n", k, opt.frames, t,
+                         st.totalSeconds);
+            continue;
+        }
         const std::string exr = *framePath(opt.output, k);
         if (Status s = writeExr(*image, exr); !s) return report(1, s.message());
         if (!opt.png.empty())
@@ -165,16 +201,17 @@ int runAnimate(const std::vector<std::string>& args) {
                      k, opt.frames, t, static_cast<unsigned long long>(st.vplsReplaced),
                      static_cast<unsigned long long>(st.vplsDropped), static_cast<unsigned long long>(st.vplsInHistory),
                      st.framesSuperposed, st.instancesMoved, st.totalSeconds, st.poseSeconds, st.walkSeconds,
-                     st.renderSeconds, st.superposeSeconds, wall - st.totalSeconds, 100.0 * (k + 1) / opt.frames,
-                     elapsed / (k + 1) * (opt.frames - k - 1));
+                     st.renderSeconds, st.superposeSeconds, wall - st.totalSeconds,
+                     100.0 * (k + 1 - from) / (end - from), elapsed / (k + 1 - from) * (end - k - 1));
     }
     std::fprintf(stderr,
-                 "summary: %u frames, mean %.3f s per frame (min %.3f, max %.3f; %.2f s in all, files included), "
-                 "mean VPLs replaced per frame %.1f; l_max %d, M %u paths per frame, H %u frames of history\n",
-                 opt.frames, renderSum / opt.frames, renderMin, renderMax, secondsFrom(start),
-                 double(replacedSum) / opt.frames, dyn.maxLevel(), m, f);
-    std::fprintf(stderr, "wrote %s .. %s%s%s\n", framePath(opt.output, 0)->c_str(),
-                 framePath(opt.output, opt.frames - 1)->c_str(), opt.png.empty() ? "" : " and the PNGs ",
+                 "summary: %u frames, mean %.3f s per frame (min %.3f, max %.3f; %.2f s in all, files and %u "
+                 "history frames included), mean VPLs replaced per frame %.1f; l_max %d, M %u paths per frame, "
+                 "H %u frames of history\n",
+                 written, renderSum / written, renderMin, renderMax, secondsFrom(start), warmup,
+                 double(replacedSum) / written, dyn.maxLevel(), m, f);
+    std::fprintf(stderr, "wrote %s .. %s%s%s\n", framePath(opt.output, first)->c_str(),
+                 framePath(opt.output, end - 1)->c_str(), opt.png.empty() ? "" : " and the PNGs ",
                  opt.png.c_str());
     return 0;
 }

@@ -19,6 +19,9 @@ struct AnimateOptions {
     uint32_t frames = 48;
     float fps = 24;
     float start = 0;  // scene time of frame 0, seconds
+    // --frame-range a:b: write frames a .. b - 1 only (b <= frames), each as a run of all the
+    // frames shows it: rendering starts F - 1 frames before a, to fill the history.
+    uint32_t firstFrame = 0, endFrame = 0;  // endFrame 0: all frames
     bool validation = false;
     DynamicSettings settings;  // render.*, pathsPerFrame (M, default 16), framesOfHistory (F, 0: l_max)
 };

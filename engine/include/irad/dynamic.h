@@ -77,6 +77,13 @@ public:
     // always holds the last F frames rendered, whatever their times.
     Result<Image> renderFrame(double time, FrameStats* stats = nullptr);
 
+    // Empties the history and makes the next renderFrame() frame number `frame` (0 for the
+    // first call otherwise): it traces that frame's generation of paths and samples that
+    // frame's sub-pixel jitters, as a run from frame 0 does. A frame's image depends only on
+    // the last F frames rendered up to it, so to show frame a as a run from frame 0 shows it,
+    // restart at max(0, a - F + 1) and render the frames from there (irad animate --frame-range).
+    void restartAt(uint64_t frame);
+
     int maxLevel() const;             // l_max (levels 0 .. l_max; fewer with max bounces)
     uint32_t framesOfHistory() const;  // F
     uint32_t pathsPerFrame() const;    // M

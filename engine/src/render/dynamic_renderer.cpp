@@ -3,6 +3,7 @@
 // last F resolved frames.
 #include "irad/dynamic.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <sstream>
@@ -10,6 +11,7 @@
 #include "irad/session.h"
 #include "render/dynamic_renderer_impl.h"
 #include "render/render_session_impl.h"
+#include "walk/light_sampler.h"
 
 namespace irad {
 namespace {
@@ -53,6 +55,11 @@ Result<std::unique_ptr<DynamicRenderer>> DynamicRenderer::Impl::create(const Vul
 
     const DynamicWalk& w = *m.walk;
     const uint64_t n = uint64_t(w.pathsPerFrame()) * w.framesOfHistory();
+    const int lastLevel = settings.render.maxBounces >= 0 ? std::min(w.maxLevel(), settings.render.maxBounces - 1)
+                                                          : w.maxLevel();
+    const uint64_t fullFrame = LightSampler(w.geometry()).punctualVpls().size() +
+                               w.pathsPerFrame() * uint64_t(std::max(0, lastLevel + 1));
+    m.jitterStride = RenderSession::Impl::passCountFor(ctx, settings.render, fullFrame);
     m.log.lines.push_back("scene: " + scene.source + ": " + std::to_string(scene.nodes.size()) + " node(s), " +
                           std::to_string(scene.animations.size()) + " animation(s), " +
                           format(animationDuration(scene)) + " s long");
@@ -86,12 +93,12 @@ Result<Image> DynamicRenderer::Impl::renderFrame(double time, FrameStats* stats)
     fs.poseSeconds = secondsSince(start) - fs.walkSeconds;
 
     auto renderStart = Clock::now();
-    // Each frame's passes continue the Halton jitter sequence where the last frame's ended, so
-    // the F superposed frames sample F times as many sub-pixel positions as one.
+    // Frame k's passes take the Halton jitters from k * jitterStride on, where frame k - 1's
+    // ended (or a little further, when fewer of its paths left VPLs), so the F superposed frames
+    // sample F times as many sub-pixel positions as one.
     auto session = RenderSession::Impl::beginWithVpls(*ctx, walk->scene(), settings.render, g.vpls, gpuScene,
-                                                      jittersUsed);
+                                                      g.frame * jitterStride);
     if (!session) return session.status();
-    jittersUsed += (*session)->passCount();
     if (Status s = (*session)->renderPasses((*session)->passCount()); !s) return s;
     auto image = (*session)->readback();
     if (!image) return image.status();
@@ -124,7 +131,14 @@ Result<Image> DynamicRenderer::Impl::renderFrame(double time, FrameStats* stats)
     return out;
 }
 
+void DynamicRenderer::Impl::restartAt(uint64_t frame) {
+    walk->restartAt(frame);
+    frames.clear();
+    weights.clear();
+}
+
 DynamicRenderer::DynamicRenderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+void DynamicRenderer::restartAt(uint64_t frame) { impl_->restartAt(frame); }
 DynamicRenderer::~DynamicRenderer() = default;
 Result<Image> DynamicRenderer::renderFrame(double time, FrameStats* stats) { return impl_->renderFrame(time, stats); }
 int DynamicRenderer::maxLevel() const { return impl_->walk->maxLevel(); }

@@ -16,6 +16,7 @@ struct DynamicRenderer::Impl {
     static Result<std::unique_ptr<DynamicRenderer>> create(const VulkanContext& ctx, const Scene& scene,
                                                            const DynamicSettings& settings);
     Result<Image> renderFrame(double time, FrameStats* stats);
+    void restartAt(uint64_t frame);
 
     const VulkanContext* ctx = nullptr;
     DynamicSettings settings;
@@ -24,7 +25,10 @@ struct DynamicRenderer::Impl {
     std::shared_ptr<GpuScene> gpuScene;
     std::deque<Image> frames;  // resolved frame images, oldest first, at most F
     std::vector<double> weights;
-    uint64_t jittersUsed = 0;  // sub-pixel jitters (passes) of all frames so far
+    // Frame k's passes sample the Halton jitters from k * jitterStride on: the passes of a frame
+    // with every path's VPLs (M (levels) + the punctual lights), so that consecutive frames take
+    // consecutive runs of the sequence and a frame's jitters depend on nothing but k.
+    uint64_t jitterStride = 1;
     RenderLog log;
 };
 

@@ -211,6 +211,12 @@ Status DynamicWalk::advance(Scene scene, double time) {
     return {};
 }
 
+void DynamicWalk::restartAt(uint64_t frame) {
+    next_ = frame;
+    generations_.clear();
+    dropped_ = 0;
+}
+
 std::vector<double> DynamicWalk::weights() const {
     return std::vector<double>(generations_.size(), generations_.empty() ? 0.0 : 1.0 / double(generations_.size()));
 }

@@ -84,6 +84,10 @@ public:
     // F. The scene is taken by value: move it in to spare a copy.
     Status advance(Scene scene, double time);
 
+    // Empties the history and makes the next advance() trace generation `frame`: the paths
+    // [frame M, (frame + 1) M) of the sequence, as a walk advanced from frame 0 would.
+    void restartAt(uint64_t frame);
+
     int maxLevel() const { return maxLevel_; }            // l_max
     uint32_t framesOfHistory() const { return frames_; }  // F
     uint64_t pathsPerFrame() const { return settings_.pathsPerFrame; }
