@@ -36,3 +36,26 @@ if(TARGET irad_host_sample)
   add_test(NAME HostSample COMMAND irad_host_sample ${CMAKE_CURRENT_BINARY_DIR}/output/host.exr)
   set_tests_properties(HostSample PROPERTIES ENVIRONMENT "IRAD_VALIDATION=1")
 endif()
+
+# The Slurm example (examples/slurm/render.sbatch) end to end on a single-node cluster that the
+# script stands up and takes down (munged, slurmctld, slurmd on localhost; ~25 s). Needs root and
+# Debian's slurm-wlm and munge (.ci/packages.txt); skipped, and reported so, without them.
+# `ctest -L cluster` runs it with the Kubernetes manifest's check.
+if(TARGET irad)
+  add_test(NAME SlurmEndToEnd
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_end_to_end.sh $<TARGET_FILE:irad> ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/output/slurm)
+  set_tests_properties(SlurmEndToEnd PROPERTIES ENVIRONMENT "IRAD_VALIDATION=1" LABELS "cluster;slurm"
+                       SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
+
+# The Kubernetes example (examples/kubernetes/render-indexed-job.yaml) without a cluster: its
+# structure, then its containers' scripts run here as the pods would run them (~8 s).
+find_package(Python3 COMPONENTS Interpreter)
+if(TARGET irad AND Python3_Interpreter_FOUND)
+  add_test(NAME KubernetesManifest
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/kubernetes/check_manifest.py
+            ${PROJECT_SOURCE_DIR}/examples/kubernetes/render-indexed-job.yaml $<TARGET_FILE:irad>
+            ${CMAKE_CURRENT_BINARY_DIR}/output/kubernetes)
+  set_tests_properties(KubernetesManifest PROPERTIES ENVIRONMENT "IRAD_VALIDATION=1" LABELS cluster TIMEOUT 300)
+endif()
