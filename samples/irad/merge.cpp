@@ -68,7 +68,7 @@ int renderShard(Renderer& renderer, const Scene& scene, const RenderOptions& opt
     if (Status s = writePart(*part, opt.output); !s) return fail(s.message());
     std::fprintf(stderr,
                  "device: %s\ntime: load %.3f s, walk %.3f s, shadow maps %.3f s, shading %.3f s, part %s s\n"
-                 "shard %u/%u: %llu of %llu VPLs, passes %u..%u of %u\nwrote part %s\n",
+                 "part: shard %u/%u, %llu of %llu VPLs, passes [%u, %u) of %u\nwrote part %s\n",
                  renderer.deviceName().c_str(), loadSeconds, stats.walkSeconds, stats.shadowSeconds,
                  stats.shadingSeconds, seconds, part->shard.index, part->shard.count,
                  static_cast<unsigned long long>(part->vplCount), static_cast<unsigned long long>(part->totalVplCount),

@@ -311,6 +311,30 @@ Result<RenderPart> readPartFile(const std::string& path, bool pixels) {
 Result<RenderPart> readPart(const std::string& path) { return readPartFile(path, true); }
 Result<RenderPart> readPartHeader(const std::string& path) { return readPartFile(path, false); }
 
+namespace {
+
+// Everything of a part but its images.
+RenderPart headerOf(const RenderPart& p) {
+    RenderPart h;
+    h.shard = p.shard;
+    h.width = p.width;
+    h.height = p.height;
+    h.interleave = p.interleave;
+    h.passes = p.passes;
+    h.firstPass = p.firstPass;
+    h.passCount = p.passCount;
+    h.vplCount = p.vplCount;
+    h.totalVplCount = p.totalVplCount;
+    h.vplSetHash = p.vplSetHash;
+    std::copy(p.cameraPosition, p.cameraPosition + 3, h.cameraPosition);
+    h.pixelAngle = p.pixelAngle;
+    h.identity = p.identity;
+    h.info = p.info;
+    return h;
+}
+
+}  // namespace
+
 struct PartSum::State {
     bool started = false;
     RenderPart first;  // the first part's numbers and identity; its images are not kept
@@ -337,10 +361,7 @@ Status PartSum::add(const RenderPart& p, const std::string& path) {
         if (g.rgba.size() != values) return Status::failure(path + ": its images do not match its size");
     if (!st.started) {
         st.started = true;
-        st.first = p;
-        st.first.accumulation = Image();
-        st.first.emission = Image();
-        st.first.gbuffer.clear();
+        st.first = headerOf(p);
         st.firstPath = path;
         st.seen.assign(p.shard.count, -1);
         st.accumulation.assign(values, 0.0);

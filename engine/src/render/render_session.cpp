@@ -293,10 +293,10 @@ Status RenderSession::Impl::createPasses(const std::vector<Vpl>& allVpls, const 
     const std::vector<Vpl>& vpls = shard.count > 1 ? sliced : allVpls;
     vplCount = vpls.size();
     if (shardOfRender) {
-        stats.log.lines.push_back("shard: " + std::to_string(shard.index) + "/" + std::to_string(shard.count) +
-                                  ": passes " + std::to_string(firstPass) + ".." + std::to_string(endPass) + " (" +
-                                  std::to_string(passes) + " of " + std::to_string(totalPasses) + "), " +
-                                  std::to_string(vplCount) + " of " + std::to_string(totalVplCount) + " VPLs");
+        stats.log.lines.push_back("shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count) +
+                                  ": passes [" + std::to_string(firstPass) + ", " + std::to_string(endPass) +
+                                  ") of " + std::to_string(totalPasses) + ", " + std::to_string(vplCount) + " of " +
+                                  std::to_string(totalVplCount) + " VPLs");
         if (passes == 0) {
             stats.log.lines.push_back("warning: this render has " + std::to_string(totalPasses) +
                                       " passes, the unit a shard takes, so with " + std::to_string(shard.count) +
