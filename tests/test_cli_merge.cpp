@@ -98,89 +98,68 @@ TEST(CliMerge, InterleavedPartsEqualTheUnshardedRender) {
     EXPECT_LE(relRmse(dir + "/merged.exr", dir + "/whole.exr"), 1e-5);
 }
 
-class CliMergeRefusals : public ::testing::Test {
-protected:
-    static void SetUpTestSuite() {
-        dir_ = freshDirectory("merge_refusals");
-        renderParts(kArgs, dir_, 3);
-        // A part of another render: other settings, another scene.
-        CommandResult r = runIrad("render " + kArgs + " --paths 65 --shard 1/3 -o " + dir_ + "/paths65_1.exr");
-        ASSERT_EQ(r.exitCode, 0) << r.output;
-        r = runIrad("render builtin:furnace --width 40 --height 32 --paths 64 --shadow-res 16 --batch 8 --shard 1/3 -o " +
-                    dir_ + "/furnace_1.exr");
-        ASSERT_EQ(r.exitCode, 0) << r.output;
-        r = runIrad("render " + kArgs + " -o " + dir_ + "/image.exr");
-        ASSERT_EQ(r.exitCode, 0) << r.output;
-        // A part cut short, as a copy interrupted half way leaves it.
-        std::FILE* in = std::fopen((dir_ + "/part_1.exr").c_str(), "rb");
-        ASSERT_TRUE(in);
-        std::string bytes(1 << 20, '\0');
-        bytes.resize(std::fread(&bytes[0], 1, bytes.size(), in));
-        std::fclose(in);
-        std::FILE* out = std::fopen((dir_ + "/cut_1.exr").c_str(), "wb");
-        ASSERT_TRUE(out);
-        std::fwrite(bytes.data(), 1, bytes.size() / 2, out);
-        std::fclose(out);
-    }
-    static std::string p(const std::string& name) { return dir_ + "/" + name; }
-    // Exit 1, one line "irad: <file>: ..." with the fragments, and no output written.
-    static void expectRefused(const std::string& parts, const std::string& file, std::initializer_list<const char*> what) {
-        const std::string merged = p("merged.exr");
-        std::remove(merged.c_str());
-        CommandResult r = runIrad("merge " + parts + " -o " + merged + " --png " + p("merged.png"));
-        EXPECT_EQ(r.exitCode, 1) << parts << "\n" << r.output;
-        std::string text = r.output;
-        while (!text.empty() && text.back() == '\n') text.pop_back();
-        EXPECT_EQ(text.find('\n'), std::string::npos) << "more than one line:\n" << r.output;
-        EXPECT_EQ(text.rfind("irad: " + file + ": ", 0), 0u) << r.output;
-        for (const char* w : what) EXPECT_TRUE(contains(text, w)) << "'" << w << "' not in: " << text;
-        EXPECT_FALSE(fileExists(merged)) << parts;
-        EXPECT_FALSE(fileExists(p("merged.png"))) << parts;
-    }
-    static std::string dir_;
-};
-std::string CliMergeRefusals::dir_;
+// Exit 1, one line "irad: <file>: ..." with the fragments, and no output written. One test for
+// every refusal, so that the parts are rendered once (CTest runs each test in its own process).
+void expectRefused(const std::string& dir, const std::string& parts, const std::string& file,
+                   std::initializer_list<const char*> what) {
+    const std::string merged = dir + "/merged.exr", png = dir + "/merged.png";
+    std::remove(merged.c_str());
+    std::remove(png.c_str());
+    CommandResult r = runIrad("merge " + parts + " -o " + merged + " --png " + png);
+    EXPECT_EQ(r.exitCode, 1) << parts << "\n" << r.output;
+    std::string text = r.output;
+    while (!text.empty() && text.back() == '\n') text.pop_back();
+    EXPECT_EQ(text.find('\n'), std::string::npos) << "more than one line:\n" << r.output;
+    EXPECT_EQ(text.rfind("irad: " + file + ": ", 0), 0u) << r.output;
+    for (const char* w : what) EXPECT_TRUE(contains(text, w)) << "'" << w << "' not in: " << text;
+    EXPECT_FALSE(fileExists(merged)) << parts;
+    EXPECT_FALSE(fileExists(png)) << parts;
+}
 
-TEST_F(CliMergeRefusals, AMissingShard) {
-    expectRefused(p("part_0.exr") + " " + p("part_2.exr"), p("part_0.exr"),
+TEST(CliMerge, RefusesMissingDuplicatedForeignAndCorruptPartsAndWritesNothing) {
+    const std::string dir = freshDirectory("merge_refusals");
+    auto p = [&](const std::string& name) { return dir + "/" + name; };
+    renderParts(kArgs, dir, 3);
+    // Parts of other renders: other settings, another scene; and an image that is no part.
+    CommandResult r = runIrad("render " + kArgs + " --paths 65 --shard 1/3 -o " + p("paths65_1.exr"));
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    r = runIrad("render builtin:furnace --width 40 --height 32 --paths 64 --shadow-res 16 --batch 8 --shard 1/3 -o " +
+                p("furnace_1.exr"));
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    r = runIrad("render " + kArgs + " -o " + p("image.exr"));
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    // A part cut short, as a copy interrupted half way leaves it.
+    std::FILE* in = std::fopen(p("part_1.exr").c_str(), "rb");
+    ASSERT_TRUE(in);
+    std::string bytes(1 << 20, '\0');
+    bytes.resize(std::fread(&bytes[0], 1, bytes.size(), in));
+    std::fclose(in);
+    std::FILE* out = std::fopen(p("cut_1.exr").c_str(), "wb");
+    ASSERT_TRUE(out);
+    std::fwrite(bytes.data(), 1, bytes.size() / 2, out);
+    std::fclose(out);
+
+    expectRefused(dir, p("part_0.exr") + " " + p("part_2.exr"), p("part_0.exr"),
                   {"3 shards", "1 of them is missing (shard 1)", "2 parts given"});
-}
-
-TEST_F(CliMergeRefusals, ADuplicatedShard) {
-    expectRefused(p("part_0.exr") + " " + p("part_1.exr") + " " + p("part_1.exr") + " " + p("part_2.exr"),
+    expectRefused(dir, p("part_0.exr") + " " + p("part_1.exr") + " " + p("part_1.exr") + " " + p("part_2.exr"),
                   p("part_1.exr"), {"shard 1/3 again"});
-}
-
-// The odd one is named, whichever position it has.
-TEST_F(CliMergeRefusals, APartOfARenderWithOtherSettings) {
-    expectRefused(p("paths65_1.exr") + " " + p("part_0.exr") + " " + p("part_2.exr") + " " + p("part_1.exr"),
+    // The odd one is named, whichever position it has.
+    expectRefused(dir, p("paths65_1.exr") + " " + p("part_0.exr") + " " + p("part_2.exr") + " " + p("part_1.exr"),
                   p("paths65_1.exr"), {"not a part of the render", "other settings", "paths=65 here, paths=64 there"});
-}
-
-TEST_F(CliMergeRefusals, APartOfAnotherScene) {
-    expectRefused(p("part_0.exr") + " " + p("furnace_1.exr") + " " + p("part_2.exr"), p("furnace_1.exr"),
+    expectRefused(dir, p("part_0.exr") + " " + p("furnace_1.exr") + " " + p("part_2.exr"), p("furnace_1.exr"),
                   {"another scene", "content hash"});
-}
-
-TEST_F(CliMergeRefusals, ACorruptPart) {
-    expectRefused(p("part_0.exr") + " " + p("cut_1.exr") + " " + p("part_2.exr"), p("cut_1.exr"), {});
-}
-
-TEST_F(CliMergeRefusals, AnImageThatIsNotAPart) {
-    expectRefused(p("part_0.exr") + " " + p("image.exr") + " " + p("part_2.exr"), p("image.exr"),
+    expectRefused(dir, p("part_0.exr") + " " + p("cut_1.exr") + " " + p("part_2.exr"), p("cut_1.exr"), {});
+    expectRefused(dir, p("part_0.exr") + " " + p("image.exr") + " " + p("part_2.exr"), p("image.exr"),
                   {"not a part of a sharded render"});
-}
-
-TEST_F(CliMergeRefusals, AFileThatDoesNotExist) {
-    expectRefused(p("part_0.exr") + " " + p("part_9.exr"), p("part_9.exr"), {"no such file"});
-}
-
-TEST_F(CliMergeRefusals, TheOutputAmongTheParts) {
-    const std::string merged = p("merged.exr");
-    CommandResult r = runIrad("merge " + p("part_0.exr") + " " + p("part_1.exr") + " -o " + p("part_1.exr"));
+    expectRefused(dir, p("part_0.exr") + " " + p("part_9.exr"), p("part_9.exr"), {"no such file"});
+    // The output among the parts: refused before anything is read, the part left as it was.
+    r = runIrad("merge " + p("part_0.exr") + " " + p("part_1.exr") + " -o " + p("part_1.exr"));
     EXPECT_EQ(r.exitCode, 1) << r.output;
     EXPECT_TRUE(contains(r.output, "is one of the parts")) << r.output;
     EXPECT_TRUE(fileExists(p("part_1.exr")));
+    // And the complete set still merges.
+    r = runIrad("merge " + p("part_0.exr") + " " + p("part_1.exr") + " " + p("part_2.exr") + " -o " + p("merged.exr"));
+    EXPECT_EQ(r.exitCode, 0) << r.output;
 }
 
 TEST(CliMerge, UsageErrors) {

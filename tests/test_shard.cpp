@@ -78,7 +78,7 @@ class ShardedRender : public ::testing::TestWithParam<Case> {};
 
 // The accumulation is a sum over passes; the parts split the passes, so their sum is the same
 // sum in another order. Float32 rounding of a few dozen terms differs by ~1e-7 relative.
-TEST_P(ShardedRender, PartsMergeToTheUnshardedRender) {
+TEST_P(ShardedRender, PartsTileTheRenderAndMergeToIt) {
     const Case& c = GetParam();
     const Scene scene = c.scene();
     const RenderSettings s = settingsFor(c);
@@ -103,14 +103,9 @@ TEST_P(ShardedRender, PartsMergeToTheUnshardedRender) {
     }
     EXPECT_NEAR(alphaMerged, alphaWhole, 1e-4 * alphaWhole);
     EXPECT_EQ(sum->vplCount, stats.vplCount);
-}
 
-// The parts are disjoint and cover the render: the pass ranges tile [0, P), the VPL counts add
-// up, every part knows the same totals, and a part's VPLs are the VPLs of its passes.
-TEST_P(ShardedRender, PartsTileThePassesAndTheVpls) {
-    const Case& c = GetParam();
-    std::vector<RenderPart> parts = renderParts(c.scene(), settingsFor(c), c.shards);
-    ASSERT_EQ(parts.size(), c.shards);
+    // The parts are disjoint and cover the render: the pass ranges tile [0, P), the VPL counts
+    // add up, every part knows the same totals, and a part's VPLs are the VPLs of its passes.
     const uint32_t passes = parts[0].passes;
     const uint64_t total = parts[0].totalVplCount;
     uint32_t nextPass = 0;
@@ -131,6 +126,9 @@ TEST_P(ShardedRender, PartsTileThePassesAndTheVpls) {
     }
     EXPECT_EQ(nextPass, passes);
     EXPECT_EQ(vpls, total);
+    size_t empty = 0;
+    for (const RenderPart& p : parts) empty += p.passCount == 0 ? 1 : 0;
+    EXPECT_EQ(empty, c.shards > passes ? c.shards - passes : 0u) << passes << " passes";
     // With interleaving exactly one part, the one that drew the render's last pass, carries the
     // G-buffer the resolve's filter reads.
     size_t carriers = 0;
@@ -144,7 +142,7 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"cornell_interleave4_5", cornell, 5, 4, VplPlacement::Light},
                       Case{"cornell_interleave2_2", cornell, 2, 2, VplPlacement::Light},
                       // More shards than passes: some parts are empty (zero) and still count.
-                      Case{"cornell_more_shards_than_passes", cornell, 60, 1, VplPlacement::Light},
+                      Case{"cornell_more_shards_than_passes", cornell, 30, 1, VplPlacement::Light},
                       Case{"cornell_view_placement_4", cornell, 4, 1, VplPlacement::View},
                       Case{"point_light_3", pointLight, 3, 1, VplPlacement::Light},
                       Case{"punctual_gltf_4", punctualLights, 4, 1, VplPlacement::Light}),

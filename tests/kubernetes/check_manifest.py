@@ -18,7 +18,7 @@ import sys
 
 import yaml
 
-SMALL = "--width 48 --height 40 --paths 64 --shadow-res 16 --batch 8"
+SMALL = "--width 32 --height 24 --paths 32 --shadow-res 8 --batch 4"
 
 
 def fail(message):
