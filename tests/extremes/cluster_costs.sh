@@ -54,9 +54,9 @@ fixed=$(awk -v w="$wall" -v a="$walk" -v b="$shadow" -v c="$shading" 'BEGIN { pr
 echo "passes: $vpls VPLs in 8 passes: shadow maps $shadow s, shading $shading s: $per_vpl s per VPL;" \
     "wall $wall s, so $fixed s fixed"
 
-# 3. The merge: 32 real parts (a 2048-path render, ~119 passes) at this size.
-for k in $(seq 0 31); do
-    "$IRAD" render builtin:cornell-box --width "$W" --height "$H" --paths 2048 --shard "$k/32" \
+# 3. The merge: 16 real parts (a 1024-path render, 60 passes) at this size.
+for k in $(seq 0 15); do
+    "$IRAD" render builtin:cornell-box --width "$W" --height "$H" --paths 1024 --shard "$k/16" \
         -o "$OUT/part_$k.exr" > /dev/null 2>&1
 done
 t0=$(now)
@@ -65,7 +65,11 @@ t1=$(now)
 read_sum=$(sed -n 's/.*read and summed in \([0-9.]*\) s.*/\1/p' "$OUT/merge.log")
 resolve=$(sed -n 's/.*resolved in \([0-9.]*\) s.*/\1/p' "$OUT/merge.log")
 part_bytes=$(du -b "$OUT/part_0.exr" | cut -f1)
-echo "merge: 32 parts of $part_bytes bytes: wall $(seconds "$t0" "$t1") s, read+sum $read_sum s, resolve (device included) $resolve s"
+echo "merge: 16 parts of $part_bytes bytes: wall $(seconds "$t0" "$t1") s, read+sum $read_sum s, resolve (device included) $resolve s"
+
+# PER_VPL=seconds replaces the measured cost per VPL in the table (e.g. a figure measured on an
+# idle machine, where lavapipe's shading is many times faster than under load).
+per_vpl=${PER_VPL:-$per_vpl}
 
 # The table: wall time of a K-shard render of V VPLs = fixed + walk(V) + (VPLs of the largest
 # shard) x per-VPL cost + merge(K); a shard takes whole passes, so the largest holds
@@ -80,11 +84,11 @@ function fmt(s) { if (s < 90) return sprintf("%.0f s", s); if (s < 5400) return 
                   if (s < 172800) return sprintf("%.1f h", s / 3600); return sprintf("%.1f d", s / 86400) }
 { v[NR] = $1; walk[NR] = $2 }
 END {
-    merge_per_part = read_sum / 32
+    merge_per_part = read_sum / 16
     printf "\nper VPL %.4f s, fixed per shard %.2f s, merge %.3f s per part + %.2f s\n", per_vpl, fixed_cost, merge_per_part, resolve
     printf "\n| VPLs | passes | walk | 1 shard | 10 shards | 100 shards | 1000 shards |\n|---:|---:|---:|---:|---:|---:|---:|\n"
     for (i = 1; i <= NR; ++i) {
-        P = passes(v[i]); line = sprintf("| %.0e (%d) | %d | %.1f s |", v[i], v[i], P, walk[i])
+        P = passes(v[i]); line = sprintf("| %d | %d | %.2f s |", v[i], P, walk[i])
         for (K = 1; K <= 1000; K *= 10) {
             largest = ceil(P / K) * v[i] / P
             t = fixed_cost + walk[i] + largest * per_vpl + (K > 1 ? K * merge_per_part + resolve : 0)
