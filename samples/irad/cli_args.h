@@ -10,6 +10,7 @@
 
 #include "irad/reference.h"
 #include "irad/renderer.h"
+#include "irad/shard.h"
 
 namespace irad::cli {
 
@@ -30,6 +31,8 @@ struct RenderOptions {
     uint32_t compensateSpp = 0;
     // --oracle FILE: also write the same VPLs' image with ray-traced visibility (empty: none).
     std::string oracle;
+    // --shard k/K: render only shard k of K into a part file for `irad merge` (irad/shard.h).
+    std::optional<Shard> shard;
 };
 
 struct ReferenceOptions {

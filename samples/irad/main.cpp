@@ -19,6 +19,7 @@
 #include "irad/scene.h"
 #include "irad/session.h"
 #include "irad/visibility_oracle.h"
+#include "merge.h"
 #include "progress_bar.h"
 #include "reference_cache.h"
 #include "scene_source.h"
@@ -170,6 +171,7 @@ int runRender(const std::vector<std::string>& args) {
     device.validation = opt.validation || validationFromEnvironment();
     auto renderer = Renderer::create(device);
     if (!renderer) return fail(renderer.message());
+    if (opt.shard) return cli::renderShard(**renderer, *scene, opt, loadSeconds);
     cli::ProgressBar bar;
     RenderStats stats;
     Image oracle;
@@ -289,5 +291,6 @@ static int runCommandLine(int argc, char** argv) {
     if (command == "compare") return runCompare(args);
     if (command == "bench") return runBench(args);
     if (command == "animate") return irad::cli::runAnimate(args);
+    if (command == "merge") return irad::cli::runMerge(args);
     return usageError("unknown command '" + command + "'", irad::cli::kMainUsage);
 }

@@ -42,16 +42,17 @@ public:
           clamp_(ClampModel::of(session.settings, session.geometry->radius())),
           gltfBrdf_(usesGltfBrdf(*session.geometry, session.settings.brdf)),
           radius_(session.geometry->radius()) {
-        // The step at which each pass is rendered decides its jitter.
-        stepOfPass_.resize(s_.passes);
-        for (uint32_t step = 0; step < s_.passes; ++step) stepOfPass_[s_.order[step]] = step;
+        // The step at which each pass is rendered decides its jitter (cameraOf: its place in the
+        // whole render's order, for a shard).
+        jitterOfPass_.resize(s_.passes);
+        for (uint32_t step = 0; step < s_.passes; ++step) jitterOfPass_[s_.order[step]] = s_.jitterOfStep(s_.cameraOf[step]);
     }
 
     void renderPixel(uint32_t px, uint32_t py, float* rgba) const {
         glm::vec3 light(0), emission(0);
         uint32_t covered = 0;
         for (uint32_t pass = 0; pass < s_.passes; ++pass) {
-            const glm::vec2 jitter = s_.jitterOfStep(stepOfPass_[pass]);
+            const glm::vec2 jitter = jitterOfPass_[pass];
             // jitteredClipFromWorld shifts the image by +jitter pixels: the pixel centre then
             // shows the scene point at centre - jitter.
             Sample x = sampleAt(camera_.direction(px + 0.5 - jitter.x, py + 0.5 - jitter.y));
@@ -60,7 +61,7 @@ public:
             emission += x.emission;
             light += passLight(x, pass);
         }
-        const float weight = 1.0f / float(s_.passes);
+        const float weight = s_.push.emissionWeight;  // 1 / the whole render's passes
         glm::vec3 c = light + weight * emission;
         rgba[0] = c.x;
         rgba[1] = c.y;
@@ -108,7 +109,7 @@ private:
     ClampModel clamp_;
     bool gltfBrdf_;
     float radius_;
-    std::vector<uint32_t> stepOfPass_;
+    std::vector<glm::vec2> jitterOfPass_;
 };
 
 }  // namespace
