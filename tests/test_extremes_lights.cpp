@@ -109,9 +109,9 @@ TEST(LightErrors, SceneWithoutLightIsAClearError) {
 // the box's corners closer to the neighbouring wall than the shadow maps' near plane saw a
 // hole in their maps and lit the room through the wall (measured up to 1.3 before the near
 // plane was lowered to 1e-7 R). The box floats >= 8 cm clear of every surface, since
-// receivers closer to an occluder than the shadow bias (1.5 texel footprints, ~1.4 cm at
-// 32^2 per face) are lit through it: the documented bias (5 mm above the short block its top
-// showed 187 W/m^2/sr).
+// receivers raised by the shadow test's normal offset (one texel footprint, ~1 cm at 32^2 per
+// face) must not rise above the box's lid (5 mm above the short block its top showed
+// 187 W/m^2/sr with the older, larger bias).
 TEST(ShutInLight, ClosedBoxAroundTheLightGivesABlackImage) {
     Scene scene = cornellBox();
     scene.materials[3].emissive = {0, 0, 0};

@@ -20,7 +20,7 @@ row() {
     total=$(grep '^time:' <<<"$log" | sed -E 's/.*render total ([0-9.]*) s.*/\1/')
     printf '| %s | %s | %s | %s | %s |\n' "$name" "$res" "$vis" "$shadow" "$total"
 }
-for res in 64 128 256 512 1024; do
+for res in ${RESOLUTIONS:-64 256 1024}; do
     row "Cornell box" "$res" builtin:cornell-box
     row "door, camera 1, view placement, N = 1024" "$res" builtin:door --camera 1 --vpl-placement view --paths 1024
     row "sealed rooms, camera 1 (lit side)" "$res" builtin:sealed-rooms --camera 1

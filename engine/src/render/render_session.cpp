@@ -368,8 +368,8 @@ Status RenderSession::Impl::createPasses(const std::vector<Vpl>& allVpls, const 
     for (const Vpl& v : vpls) faces += shadowFacesOf(v);
     stats.log.lines.push_back(
         "derived: shadow maps " + std::to_string(settings.shadowResolution) + "^2 per face, near " +
-        format(frame.nearPlane) + ", far " + format(1.0f / frame.invFar) + " (from the scene radius), bias 1.5 texel " +
-        "normal offset + 1 texel depth; clamp " +
+        format(frame.nearPlane) + ", far " + format(1.0f / frame.invFar) + " (from the scene radius); receivers raised 1 " +
+        "texel along their normal against the blend of the 4 texels around them, no depth slack; clamp " +
         (geometryClamp   ? "G <= 1/(" + format(settings.clamp) + " R)^2"
          : distanceClamp ? "G = cos cos / max(d, " + format(settings.clamp) + " R)^2"
                          : std::string("off")));
