@@ -33,6 +33,11 @@ constexpr uint32_t kMinPasses = 16;
 // Distinct sub-pixel jitters; passes beyond it reuse them cyclically.
 constexpr uint32_t kMaxJitters = 4096;
 
+// GPU ticks from one timestamp to a later one. A pass with no VPLs records no work between
+// its top-of-pipe and bottom-of-pipe timestamps, and lavapipe may then write the second before
+// the first: unsigned subtraction would turn that into 2^64 ticks (1.8e10 s).
+uint64_t ticksBetween(uint64_t from, uint64_t to) { return to > from ? to - from : 0; }
+
 std::string format(double v, int precision = 4) {
     std::ostringstream s;
     s.precision(precision);
@@ -381,8 +386,8 @@ Status RenderSession::Impl::renderPasses(uint32_t count, const ProgressCallback&
         if (vkGetQueryPoolResults(ctx->device(), queryPool, 0, 3 * n, ts.size() * 8, ts.data(), 8,
                                   VK_QUERY_RESULT_64_BIT) == VK_SUCCESS) {
             for (uint32_t b = 0; b < n; ++b) {
-                stats.shadowSeconds += double(ts[3 * b + 1] - ts[3 * b]) * tick;
-                stats.shadingSeconds += double(ts[3 * b + 2] - ts[3 * b + 1]) * tick;
+                stats.shadowSeconds += double(ticksBetween(ts[3 * b], ts[3 * b + 1])) * tick;
+                stats.shadingSeconds += double(ticksBetween(ts[3 * b + 1], ts[3 * b + 2])) * tick;
             }
         }
         done += n;
