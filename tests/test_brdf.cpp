@@ -226,8 +226,12 @@ TEST(BrdfModelChoice, AutoFollowsTheMaterials) {
     EXPECT_TRUE(isPurelyDiffuse(scene, scene.materials[0]));
     scene.images.back().rgba = {0, 254, 0, 255};
     EXPECT_FALSE(isPurelyDiffuse(scene, scene.materials[0]));
-    // glTF's default material is a rough white metal.
-    EXPECT_FALSE(isPurelyDiffuse(scene, Material{}));
+    // Material{} is a white diffuse surface; glTF's default material (what loadGltf gives a
+    // primitive without one) is a rough white metal.
+    EXPECT_TRUE(isPurelyDiffuse(scene, Material{}));
+    Material gltfDefault;
+    gltfDefault.metallic = 1.0f;
+    EXPECT_FALSE(isPurelyDiffuse(scene, gltfDefault));
 }
 
 // --- The GLSL BRDF against the C++ one ---------------------------------------------------------

@@ -205,7 +205,10 @@ TEST(GltfValid, NonIndexedMeshGetsSequentialIndices) {
     Scene scene = loadValid("non_indexed.gltf");
     const Primitive& primitive = scene.meshes.at(0).primitives.at(0);
     EXPECT_EQ(primitive.indices, (std::vector<uint32_t>{0, 1, 2, 3, 4, 5}));
-    EXPECT_EQ(primitive.material, -1);
+    // No material: glTF's default, fully metallic, as a material of its own after the file's.
+    ASSERT_EQ(primitive.material, int(scene.materials.size()) - 1);
+    EXPECT_EQ(scene.materials.back().metallic, 1.0f);
+    EXPECT_EQ(scene.materials.back().roughness, 1.0f);
     EXPECT_EQ(scene.lights.size(), 1u);
 }
 

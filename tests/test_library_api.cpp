@@ -49,5 +49,55 @@ TEST(ResultAccessDeathTest, ReadingAFailedResultStopsWithItsMessage) {
         "the failure was: no string");
 }
 
+// A floor under a downward emitter, every material Material{} but the emitter's colour: the
+// floor must show the light it receives.
+Scene floorUnderALampInCode() {
+    Scene scene;
+    scene.source = "floor built in code";
+    Material lamp;
+    lamp.emissive = {4, 4, 4};
+    scene.materials = {lamp};
+    Primitive floor;  // material -1: Material{}
+    floor.positions = {{-1, 0, -1}, {1, 0, -1}, {1, 0, 1}, {-1, 0, 1}};
+    floor.indices = {0, 2, 1, 0, 3, 2};
+    Primitive light;
+    light.positions = {{-0.2f, 1, -0.2f}, {0.2f, 1, -0.2f}, {0.2f, 1, 0.2f}, {-0.2f, 1, 0.2f}};
+    light.indices = {0, 1, 2, 0, 2, 3};
+    light.material = 0;
+    Mesh mesh;
+    mesh.primitives = {floor, light};
+    scene.meshes = {mesh};
+    scene.instances = {Instance{}};
+    Camera camera;  // at (0, 2.5, 2.5) looking at the origin
+    const float c = 0.70710678f;
+    camera.cameraToWorld.m = {1, 0, 0, 0, 0, c, -c, 0, 0, c, c, 0, 0, 2.5f, 2.5f, 1};
+    camera.yfov = 0.9f;
+    scene.cameras = {camera};
+    return scene;
+}
+
+TEST(InCodeMaterials, TheDefaultMaterialIsDiffuse) {
+    const Material m;
+    EXPECT_EQ(m.metallic, 0.0f);
+    EXPECT_EQ(m.roughness, 1.0f);
+    RenderSettings s;
+    s.width = s.height = 24;
+    s.paths = 64;
+    s.shadowResolution = 32;
+    Image image = test::renderOrFail(floorUnderALampInCode(), s);
+    ASSERT_FALSE(image.rgba.empty());
+    // The floor: the covered pixels but the lamp's (Le = 4), lit by the lamp above them (about
+    // rho/pi E = 0.2 under it, less toward the edges).
+    double floor = 0;
+    size_t floorPixels = 0;
+    for (size_t i = 0; i < image.rgba.size(); i += 4)
+        if (image.rgba[i + 3] > 0.99f && image.rgba[i] < 2.0f) {
+            floor += image.rgba[i];
+            ++floorPixels;
+        }
+    ASSERT_GT(floorPixels, 50u);
+    EXPECT_GT(floor / double(floorPixels), 0.05) << "a floor of Material{} came out black";
+}
+
 }  // namespace
 }  // namespace irad

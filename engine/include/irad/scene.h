@@ -43,10 +43,13 @@ struct TextureRef {
     bool present() const { return image >= 0; }
 };
 
+// Material{} is a white diffuse surface (metallic 0), so that a scene built in code shows its
+// light without further ado. glTF's default differs (metallicFactor 1: a material must say it is
+// dielectric); loadGltf applies the file format's default to what it reads.
 struct Material {
     Vec3 baseColor{1, 1, 1};
     TextureRef baseColorTexture;
-    float metallic = 1.0f;  // glTF's default: a material must say it is dielectric
+    float metallic = 0.0f;
     float roughness = 1.0f;  // glTF's default; used by the glTF BRDF (RenderSettings::brdf)
     TextureRef metallicRoughnessTexture;  // metallic in the blue channel, roughness in the green
     Vec3 emissive{0, 0, 0};
@@ -61,7 +64,7 @@ struct Primitive {
     std::vector<Vec3> normals;  // empty: computed from the faces
     std::vector<Vec2> uvs;      // TEXCOORD_0, may be empty
     std::vector<uint32_t> indices;  // triangle list, three per face
-    int material = -1;  // -1: glTF's default material
+    int material = -1;  // -1: Material{} (loadGltf gives glTF's default material an index of its own)
 };
 
 struct Mesh {

@@ -360,6 +360,7 @@ private:
     Result<TextureRef> convertTextureRef(const tinygltf::TextureInfo& info, const std::string& who);
     Result<float> emissiveStrength(const tinygltf::Material& material, const std::string& who) const;
     Result<Material> convertMaterial(int materialIndex);
+    void giveDefaultMaterialAnIndex();
     Result<TextureImage> convertImage(int imageIndex) const;
     Result<tinygltf::Image> decodeImageInBufferView(int imageIndex) const;
     std::string whyImageIsMissing(const tinygltf::Image& image) const;
@@ -691,6 +692,26 @@ Result<Material> GltfConverter::convertMaterial(int materialIndex) {
     Status emissive = readSlot(material.emissiveTexture, "emissiveTexture", out.emissiveTexture);
     if (!emissive) return emissive;
     return out;
+}
+
+// A glTF primitive without a material uses the format's default material, which is fully
+// metallic (metallicFactor 1). Primitive::material = -1 means Material{}, which is diffuse, so
+// such primitives get an explicit material with glTF's defaults, after the file's own.
+void GltfConverter::giveDefaultMaterialAnIndex() {
+    const int index = int(scene_.materials.size());
+    bool used = false;
+    for (Mesh& mesh : scene_.meshes)
+        for (Primitive& p : mesh.primitives)
+            if (p.material < 0) {
+                p.material = index;
+                used = true;
+            }
+    if (!used) return;
+    Material gltfDefault;
+    gltfDefault.metallic = 1.0f;
+    gltfDefault.roughness = 1.0f;
+    gltfDefault.name = "glTF default material";
+    scene_.materials.push_back(gltfDefault);
 }
 
 // tinygltf keeps going when an image file cannot be read, with a warning naming the file.
@@ -1111,6 +1132,7 @@ Result<Scene> GltfConverter::convert() {
         if (!material) return material.status();
         scene_.materials.push_back(std::move(*material));
     }
+    giveDefaultMaterialAnIndex();
     for (size_t i = 0; i < model_.images.size(); ++i) {
         auto image = convertImage(int(i));
         if (!image) return image.status();

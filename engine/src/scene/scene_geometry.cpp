@@ -21,7 +21,7 @@ SceneGeometry::SceneGeometry(const Scene& scene) : scene_(&scene) {
 
 void SceneGeometry::prepareMaterials() {
     materials_ = scene_->materials;
-    materials_.push_back(Material{});  // glTF's default material, for primitives without one
+    materials_.push_back(Material{});  // for primitives without a material (Primitive::material)
     meanTexture_.clear();
     meanTextureLinear_.clear();
     for (const TextureImage& image : scene_->images) {

@@ -173,7 +173,7 @@ private:
     }
 
     bool primitiveEmits(const Primitive& primitive) const {
-        if (primitive.material < 0) return false;  // glTF's default material does not emit
+        if (primitive.material < 0) return false;  // Material{} does not emit
         const Material& material = scene_.materials[size_t(primitive.material)];
         return maxComponent(material.emissive) * material.emissiveStrength > 0;
     }
