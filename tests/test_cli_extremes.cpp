@@ -128,14 +128,14 @@ TEST(CliExtremes, ValuesTheSceneOrDeviceRefuseAreClearErrors) {
     expectFailure("render --width 16 --height 16 --paths 4 --shadow-res 16 --camera 3", {"camera 3"}, 1);
 }
 
-// Large but sane: the VPL budget binds instead of the walk running away, and a huge clamp
-// (G <= 1 / (1e6 R)^2, everything clamped to almost nothing) is still a finite image.
+// Large but sane: the VPL budget binds instead of the walk running away, and the largest clamp
+// (G <= 1 / (2 R)^2, nearly everything clamped) is still a finite image.
 TEST(CliExtremes, AbsurdButLegalValuesStillRender) {
     irad::Image budget = renderOk("cli_budget", "--width 16 --height 16 --paths 16 --max-vpls 1 --shadow-res 16");
     EXPECT_TRUE(finiteAndLit(budget));
     irad::Image bounces = renderOk("cli_bounces", "--width 16 --height 16 --paths 16 --max-bounces 100000 --shadow-res 16");
     EXPECT_TRUE(finiteAndLit(bounces));
-    irad::Image clamped = renderOk("cli_clamp", "--width 16 --height 16 --paths 16 --clamp 1e6 --shadow-res 16");
+    irad::Image clamped = renderOk("cli_clamp", "--width 16 --height 16 --paths 16 --clamp 2 --shadow-res 16");
     EXPECT_TRUE(finiteAndLit(clamped));  // the directly seen light remains
 }
 

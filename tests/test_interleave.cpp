@@ -77,7 +77,8 @@ TEST(Interleave, TilesOutsideOneToFourAreAClearError) {
     for (uint32_t t : {0u, 5u}) {
         auto image = test::sharedRenderer().render(cornellBox(), cornell(t));
         ASSERT_FALSE(image.ok());
-        EXPECT_NE(image.message().find("--interleave " + std::to_string(t) + " is outside 1..4"), std::string::npos)
+        EXPECT_NE(image.message().find("RenderSettings::interleave " + std::to_string(t) + " is outside 1..4"),
+                  std::string::npos)
             << image.message();
     }
 }

@@ -99,5 +99,85 @@ TEST(InCodeMaterials, TheDefaultMaterialIsDiffuse) {
     EXPECT_GT(floor / double(floorPixels), 0.05) << "a floor of Material{} came out black";
 }
 
+// What RenderSettings check rejects, named as RenderSettings members, never as options.
+TEST(SettingNames, RenderErrorsNameTheSetting) {
+    struct Case {
+        void (*set)(RenderSettings&);
+        const char* named;
+    } cases[] = {
+        {[](RenderSettings& s) { s.interleave = 9; }, "RenderSettings::interleave 9 is outside 1..4"},
+        {[](RenderSettings& s) { s.paths = 0; }, "RenderSettings::paths must be at least 1"},
+        {[](RenderSettings& s) { s.shadowResolution = 2; }, "RenderSettings::shadowResolution 2 is outside 4.."},
+        {[](RenderSettings& s) { s.clamp = 5; }, "RenderSettings::clamp 5 is outside 0..2"},
+        {[](RenderSettings& s) { s.clamp = -1; }, "RenderSettings::clamp -1 is outside 0..2"},
+        {[](RenderSettings& s) { s.vplsPerBatch = 0; }, "RenderSettings::vplsPerBatch must be at least 1"},
+        {[](RenderSettings& s) { s.width = 0; }, "RenderSettings::width 0 is outside 1.."},
+    };
+    for (const Case& c : cases) {
+        RenderSettings s;
+        s.width = s.height = 8;
+        s.paths = 4;
+        s.shadowResolution = 16;
+        c.set(s);
+        auto image = test::sharedRenderer().render(cornellBox(), s);
+        ASSERT_FALSE(image.ok()) << c.named;
+        EXPECT_NE(image.message().find(c.named), std::string::npos) << image.message();
+        EXPECT_EQ(image.message().find("--"), std::string::npos) << image.message();
+    }
+}
+
+TEST(SettingNames, DynamicAndCompensationErrorsNameTheSetting) {
+    DynamicSettings d;
+    d.pathsPerFrame = 0;
+    auto dynamic = test::sharedRenderer().beginDynamic(cornellBox(), d);
+    ASSERT_FALSE(dynamic.ok());
+    EXPECT_NE(dynamic.message().find("DynamicSettings::pathsPerFrame"), std::string::npos) << dynamic.message();
+    RenderSettings s;
+    s.width = s.height = 8;
+    s.clamp = 0.1f;
+    CompensationSettings c;
+    c.samplesPerPixel = 0;
+    auto compensation = renderClampCompensation(cornellBox(), s, c);
+    ASSERT_FALSE(compensation.ok());
+    EXPECT_NE(compensation.message().find("CompensationSettings::samplesPerPixel"), std::string::npos)
+        << compensation.message();
+    s.clamp = 3;
+    compensation = renderClampCompensation(cornellBox(), s, CompensationSettings{});
+    ASSERT_FALSE(compensation.ok());
+    EXPECT_NE(compensation.message().find("RenderSettings::clamp 3 is outside 0..2"), std::string::npos)
+        << compensation.message();
+}
+
+TEST(SettingNames, TheLogNamesSettingsToo) {
+    RenderSettings s;
+    s.width = s.height = 16;
+    s.paths = 16;
+    s.shadowResolution = 16;
+    s.maxBounces = 1;
+    s.brdf = BrdfModel::Gltf;
+    RenderStats stats;
+    test::renderOrFail(cornellBox(), s, &stats);
+    bool bounces = false;
+    for (const std::string& line : stats.log.lines) {
+        EXPECT_EQ(line.find(" --"), std::string::npos) << line;
+        bounces |= line.find("walk: RenderSettings::maxBounces 1 leaves out") != std::string::npos;
+    }
+    EXPECT_TRUE(bounces);
+}
+
+// The clamp in the log is the one the shader applies.
+TEST(SettingNames, TheLoggedClampIsTheOneInEffect) {
+    RenderSettings s;
+    s.width = s.height = 8;
+    s.paths = 4;
+    s.shadowResolution = 16;
+    s.clamp = kMaxClamp;
+    RenderStats stats;
+    test::renderOrFail(cornellBox(), s, &stats);
+    bool logged = false;
+    for (const std::string& line : stats.log.lines) logged |= line.find("clamp G <= 1/(2 R)^2") != std::string::npos;
+    EXPECT_TRUE(logged);
+}
+
 }  // namespace
 }  // namespace irad

@@ -41,7 +41,7 @@ TEST(Specular, ADiffuseSceneBuildsNoSpecularPipeline) {
     RenderSettings s = small(16, 16);
     s.brdf = BrdfModel::Gltf;
     test::renderOrFail(cornellBox(), s, &stats);
-    EXPECT_TRUE(logHas(stats, "glTF BRDF at the receivers (specular target and shading variant, --brdf gltf)"));
+    EXPECT_TRUE(logHas(stats, "glTF BRDF at the receivers (specular target and shading variant, RenderSettings::brdf gltf)"));
     test::renderOrFail(glossyCornellBox(), small(16, 16), &stats);
     EXPECT_TRUE(logHas(stats, "glTF BRDF at the receivers (specular target and shading variant, from the materials)"));
 }

@@ -12,6 +12,7 @@
 #include "irad/image.h"
 #include "irad/renderer.h"
 #include "scene_source.h"
+#include "setting_names.h"
 
 namespace irad::cli {
 
@@ -61,7 +62,7 @@ std::string checkPattern(const char* option, const std::string& pattern) {
 
 // "irad: <message>" on stderr, the usage after a usage error (code 2); returns the exit code.
 int report(int code, const std::string& message) {
-    std::fprintf(stderr, "irad: %s\n%s", message.c_str(), code == 2 ? kAnimateUsage : "");
+    std::fprintf(stderr, "irad: %s\n%s", inCliTerms(message).c_str(), code == 2 ? kAnimateUsage : "");
     return code;
 }
 
@@ -131,7 +132,7 @@ int runAnimate(const std::vector<std::string>& args) {
     auto dynamic = (*renderer)->beginDynamic(*scene, opt.settings);  // destroyed before the renderer
     if (!dynamic) return report(1, dynamic.message());
     DynamicRenderer& dyn = **dynamic;
-    for (const std::string& line : dyn.log().lines) std::fprintf(stderr, "%s\n", line.c_str());
+    for (const std::string& line : dyn.log().lines) std::fprintf(stderr, "%s\n", inCliTerms(line).c_str());
     const uint32_t m = dyn.pathsPerFrame(), f = dyn.framesOfHistory();
     std::fprintf(stderr,
                  "animate: %u frames of %ux%u at %g fps from t = %g s (scene animation %g s); M = %u paths per "

@@ -20,6 +20,7 @@
 #include "progress_bar.h"
 #include "reference_cache.h"
 #include "scene_source.h"
+#include "setting_names.h"
 
 namespace irad::cli {
 
@@ -563,7 +564,7 @@ int Bench::run() {
         ok = oneFactor(base_.paths);
         if (ok && opt_.floorPaths && opt_.floorPaths != base_.paths) ok = oneFactor(opt_.floorPaths);
     }
-    if (!ok || !error_.empty()) return std::fprintf(stderr, "irad: %s\n", error_.c_str()), 1;
+    if (!ok || !error_.empty()) return std::fprintf(stderr, "irad: %s\n", inCliTerms(error_).c_str()), 1;
 
     const std::string csv = opt_.outDir + "/bench.csv", png = opt_.outDir + "/bench.png",
                       txt = opt_.outDir + "/summary.txt";

@@ -12,6 +12,7 @@
 #include "bench.h"
 #include "bench_csv.h"
 #include "cli_args.h"
+#include "setting_names.h"
 #include "irad/compare.h"
 #include "irad/image.h"
 #include "irad/reference.h"
@@ -26,8 +27,9 @@ namespace {
 using namespace irad;
 using cli::loadScene;
 
+// Library messages name RenderSettings members; the user gave options.
 int fail(const std::string& message) {
-    std::fprintf(stderr, "irad: %s\n", message.c_str());
+    std::fprintf(stderr, "irad: %s\n", cli::inCliTerms(message).c_str());
     return 1;
 }
 
@@ -147,7 +149,7 @@ int runRender(const std::vector<std::string>& args) {
                                      [&](const char* phase, double f) { bar.update(phase, f); });
     bar.finish();
     if (!image) return fail(image.message());
-    for (const std::string& line : stats.log.lines) std::fprintf(stderr, "%s\n", line.c_str());
+    for (const std::string& line : stats.log.lines) std::fprintf(stderr, "%s\n", cli::inCliTerms(line).c_str());
     if (opt.compensateSpp > 0)
         if (Status s = addClampCompensation(*scene, opt, *image); !s) return fail(s.message());
     if (Status s = writeExr(*image, opt.output); !s) return fail(s.message());

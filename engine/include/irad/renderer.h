@@ -45,6 +45,11 @@ enum class VplPlacement { Light, View, Auto, Prune };
 const char* placementName(VplPlacement placement);  // "light", "view", "auto", "prune"
 Result<VplPlacement> parsePlacement(const std::string& name);
 
+// The largest RenderSettings::clamp: a clamp distance clamp * R beyond the scene's diameter 2 R
+// leaves no pair of points farther apart than it, so every pair would be clamped and the clamp
+// would no longer single out the near pairs it exists for.
+inline constexpr float kMaxClamp = 2.0f;
+
 struct RenderSettings {
     uint32_t width = 512, height = 512;
     uint32_t paths = 256;  // N, light paths started on the emitters
@@ -54,7 +59,7 @@ struct RenderSettings {
     uint64_t maxVpls = 0;  // 0: 10 N + (point lights), which does not bind for rho-bar <= 0.9
     // Relative distance clamp: the geometry term cos*cos/d^2 of a surface VPL is bounded by
     // 1 / (clamp * R)^2, R the scene's bounding-box half-diagonal, so scaling the scene leaves the
-    // image unchanged. 0 disables clamping. The default 0.1 (d >= 4.8 cm in the Cornell box)
+    // image unchanged. 0 disables clamping; at most kMaxClamp. The default 0.1 (d >= 4.8 cm in the Cornell box)
     // took the default render's relRMSE_lit from 0.41 to 0.17 for 0.7 % of the lit energy.
     float clamp = 0.1f;
     // What the clamp bounds, with d_min = clamp * R (both scale-free): GeometryTerm (above),

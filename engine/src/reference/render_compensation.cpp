@@ -13,6 +13,7 @@
 #include "reference/clamp_compensation.h"
 #include "render/brdf_model.h"
 #include "render/camera_setup.h"
+#include "render/clamp_range.h"
 #include "sampling/point_set.h"
 #include "scene/scene_geometry.h"
 #include "walk/light_sampler.h"
@@ -38,8 +39,7 @@ Result<Image> renderClampCompensation(const Scene& scene, const RenderSettings& 
     auto start = std::chrono::steady_clock::now();
     if (settings.width < 1 || settings.height < 1)
         return Status::failure("compensation: the image size must be at least 1 x 1");
-    if (!(settings.clamp >= 0) || !std::isfinite(settings.clamp))
-        return Status::failure("--clamp must be a finite number >= 0");
+    if (Status c = checkClamp(settings.clamp); !c) return c;
     Image image(settings.width, settings.height);
     std::fill(image.rgba.begin(), image.rgba.end(), 0.0f);
     CompensationStats local;
@@ -48,7 +48,7 @@ Result<Image> renderClampCompensation(const Scene& scene, const RenderSettings& 
         if (progress) progress(1.0);
         return image;
     }
-    if (compensation.samplesPerPixel < 1) return Status::failure("compensation: samples per pixel must be at least 1");
+    if (compensation.samplesPerPixel < 1) return Status::failure("CompensationSettings::samplesPerPixel must be at least 1");
     if (Status s = validateScene(scene); !s) return s;
     SceneGeometry geometry(scene);
     auto camera = cameraFor(geometry, settings.camera);

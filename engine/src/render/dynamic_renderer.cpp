@@ -28,7 +28,7 @@ std::string format(double v, int precision = 4) {
 
 Result<std::unique_ptr<DynamicRenderer>> DynamicRenderer::Impl::create(const VulkanContext& ctx, const Scene& scene,
                                                                         const DynamicSettings& settings) {
-    if (settings.pathsPerFrame < 1) return Status::failure("--paths-per-frame must be at least 1");
+    if (settings.pathsPerFrame < 1) return Status::failure("DynamicSettings::pathsPerFrame must be at least 1");
     if (Status s = validateScene(scene); !s) return s;
     if (Status s = validateAnimation(scene); !s) return s;
     auto impl = std::make_unique<Impl>();

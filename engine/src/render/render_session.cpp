@@ -11,6 +11,7 @@
 #include "lights/shadow_frame.h"
 #include "render/brdf_model.h"
 #include "render/camera_setup.h"
+#include "render/clamp_range.h"
 #include "render/gbuffer_pass.h"
 #include "render/render_session_impl.h"
 #include "render/resolve_pass.h"
@@ -45,21 +46,38 @@ std::string format(double v, int precision = 4) {
     return s.str();
 }
 
+// Messages name the RenderSettings member; a front end translates them to its own options.
 Status checkSettings(const RenderSettings& s, const VulkanContext& ctx) {
     uint32_t maxDim = ctx.properties().limits.maxImageDimension2D;
-    if (s.width < 1 || s.height < 1 || s.width > maxDim || s.height > maxDim)
-        return Status::failure("image size " + std::to_string(s.width) + "x" + std::to_string(s.height) +
-                               " is outside 1.." + std::to_string(maxDim));
-    if (s.paths < 1) return Status::failure("--paths must be at least 1");
+    if (s.width < 1 || s.width > maxDim)
+        return Status::failure("RenderSettings::width " + std::to_string(s.width) + " is outside 1.." +
+                               std::to_string(maxDim));
+    if (s.height < 1 || s.height > maxDim)
+        return Status::failure("RenderSettings::height " + std::to_string(s.height) + " is outside 1.." +
+                               std::to_string(maxDim));
+    if (s.paths < 1) return Status::failure("RenderSettings::paths must be at least 1");
     uint32_t maxCube = ctx.properties().limits.maxImageDimensionCube;
     if (s.shadowResolution < 4 || s.shadowResolution > maxCube)
-        return Status::failure("--shadow-res " + std::to_string(s.shadowResolution) + " is outside 4.." +
-                               std::to_string(maxCube));
-    if (!(s.clamp >= 0) || !std::isfinite(s.clamp)) return Status::failure("--clamp must be a finite number >= 0");
-    if (s.vplsPerBatch < 1) return Status::failure("VPLs per batch must be at least 1");
+        return Status::failure("RenderSettings::shadowResolution " + std::to_string(s.shadowResolution) +
+                               " is outside 4.." + std::to_string(maxCube));
+    if (Status c = checkClamp(s.clamp); !c) return c;
+    if (s.vplsPerBatch < 1) return Status::failure("RenderSettings::vplsPerBatch must be at least 1");
     if (s.interleave < 1 || s.interleave > 4)
-        return Status::failure("--interleave " + std::to_string(s.interleave) + " is outside 1..4");
+        return Status::failure("RenderSettings::interleave " + std::to_string(s.interleave) + " is outside 1..4");
     return {};
+}
+
+// The clamp as the shader applies it, read back from the push constants, so that the log
+// describes what is in effect even where float range has changed the setting.
+std::string clampInEffect(const ShadingPush& push, float radius, float asked) {
+    if (push.maxGeometryTerm > 0)
+        return "G <= 1/(" + format(1.0 / (std::sqrt(double(push.maxGeometryTerm)) * radius)) + " R)^2";
+    if (push.minDistance2 > 0)
+        return "G = cos cos / max(d, " + format(std::sqrt(double(push.minDistance2)) / radius) + " R)^2";
+    if (asked > 0)
+        return "off (RenderSettings::clamp " + format(asked) + " is beyond float range at scene radius " +
+               format(radius) + ")";
+    return "off";
 }
 
 LightKinds lightKindsOf(const std::vector<Vpl>& vpls) {
@@ -138,7 +156,7 @@ void describeWalk(const SceneGeometry& geometry, const LightSampler& lights, con
                             std::to_string(walk.schedule.levelsWanted) + "; estimated " +
                             format(100.0 * walk.schedule.energyLeftOut, 3) + " % of the VPL energy left out");
     if (walk.schedule.limit == ScheduleLimit::MaxBounces)
-        log.lines.push_back("walk: --max-bounces " + std::to_string(s.maxBounces) + " leaves out an estimated " +
+        log.lines.push_back("walk: RenderSettings::maxBounces " + std::to_string(s.maxBounces) + " leaves out an estimated " +
                             format(100.0 * walk.schedule.energyLeftOut, 3) + " % of the VPL energy");
 }
 
@@ -277,8 +295,11 @@ Status RenderSession::Impl::createPasses(const std::vector<Vpl>& vpls) {
     push.nearPlane = frame.nearPlane;
     const bool geometryClamp = settings.clamp > 0 && settings.clampKind == ClampKind::GeometryTerm;
     const bool distanceClamp = settings.clamp > 0 && settings.clampKind == ClampKind::Distance;
-    push.maxGeometryTerm = geometryClamp ? 1.0f / std::pow(settings.clamp * geometry->radius(), 2.0f) : 0.0f;
-    push.minDistance2 = distanceClamp ? std::pow(settings.clamp * geometry->radius(), 2.0f) : 0.0f;
+    // In double: (C R)^2 leaves float range long before its inverse does.
+    const double minDistance = double(settings.clamp) * double(geometry->radius());
+    push.maxGeometryTerm = geometryClamp ? float(1.0 / (minDistance * minDistance)) : 0.0f;
+    push.minDistance2 = distanceClamp ? float(minDistance * minDistance) : 0.0f;
+    if (!std::isfinite(push.minDistance2)) push.minDistance2 = 0;  // beyond float range: off, and the log says so
     push.mapRadius = geometry->radius();
     push.sceneCenter = glm::vec4(geometry->center(), 0);
     push.interleave = settings.interleave;
@@ -288,17 +309,14 @@ Status RenderSession::Impl::createPasses(const std::vector<Vpl>& vpls) {
     stats.log.lines.push_back(
         "derived: shadow maps " + std::to_string(settings.shadowResolution) + "^2 per face, near " +
         format(frame.nearPlane) + ", far " + format(1.0f / frame.invFar) + " (from the scene radius), bias 1.5 texel " +
-        "normal offset + 1 texel depth; clamp " +
-        (geometryClamp   ? "G <= 1/(" + format(settings.clamp) + " R)^2"
-         : distanceClamp ? "G = cos cos / max(d, " + format(settings.clamp) + " R)^2"
-                         : std::string("off")));
+        "normal offset + 1 texel depth; clamp " + clampInEffect(push, geometry->radius(), settings.clamp));
     if (passes > kMaxPassesForAccuracy)
         stats.log.lines.push_back("warning: " + std::to_string(passes) + " passes sum into the float32 " +
                                   "accumulation (shadow-map memory or the device's layer limit keeps the batch at " +
                                   std::to_string(batch) + "): expect a relative rounding error of about " +
-                                  format(double(passes) * 6e-9, 2) + "; a lower --shadow-res allows larger batches");
+                                  format(double(passes) * 6e-9, 2) + "; a lower RenderSettings::shadowResolution allows larger batches");
     else if (batch > settings.vplsPerBatch)
-        stats.log.lines.push_back("derived: " + std::to_string(batch) + " VPLs a pass instead of --batch " +
+        stats.log.lines.push_back("derived: " + std::to_string(batch) + " VPLs a pass instead of RenderSettings::vplsPerBatch " +
                                   std::to_string(settings.vplsPerBatch) + ", so that the float32 accumulation " +
                                   "sums at most " + std::to_string(kMaxPassesForAccuracy) + " passes");
     stats.log.lines.push_back(
@@ -308,7 +326,7 @@ Status RenderSession::Impl::createPasses(const std::vector<Vpl>& vpls) {
         (kinds.directional ? " directional lights (orthographic maps)" : "") + (vpls.empty() ? " emission only" : "") +
         (gltfBrdf ? "; glTF BRDF at the receivers (specular target and shading variant"
                   : "; diffuse receivers (no specular pipeline") +
-        (settings.brdf == BrdfModel::Auto ? std::string(", from the materials)") : std::string(", --brdf ") + brdfModelName(settings.brdf) + ")") +
+        (settings.brdf == BrdfModel::Auto ? std::string(", from the materials)") : std::string(", RenderSettings::brdf ") + brdfModelName(settings.brdf) + ")") +
         "; " +
         (gpuScene->textured() ? "texture path (" + std::to_string(scene.images.size()) + " images)"
                               : std::string("no texture path (the scene has no textures)")));

@@ -48,7 +48,7 @@ Result<std::unique_ptr<RenderSession>> Renderer::beginSession(const Scene& scene
         return RenderSession::Impl::begin(*impl_->ctx, scene, settings, progress);
     } catch (const std::bad_alloc&) {
         return Status::failure(scene.source + ": not enough memory for " + std::to_string(settings.paths) +
-                               " paths (lower --paths or --max-vpls)");
+                               " paths (lower RenderSettings::paths or RenderSettings::maxVpls)");
     }
 }
 
