@@ -43,4 +43,24 @@ TEST(CliUsage, OnePathGivesSaneTimings) {
     }
 }
 
+TEST(CliUsage, TheAnimateLogCallsTheHistoryLengthH) {
+    CommandResult r = runIrad("animate --frames 1 --width 8 --height 8 --shadow-res 16 --paths-per-frame 4 -o " +
+                              outputPath("usage_history_%d.exr"));
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_TRUE(contains(r.output, "N = M H = ")) << r.output;
+    EXPECT_TRUE(contains(r.output, "(H = l_max")) << r.output;
+    for (const char* f : {"M F", "F = l_max", "1/F"}) EXPECT_FALSE(contains(r.output, f)) << f << "\n" << r.output;
+}
+
+TEST(CliUsage, AnimateDescribesAStaticGltfByWhatItPlaces) {
+    // Five nodes: two meshes, three cameras.
+    CommandResult r = runIrad("animate " + dataPath("gltf/valid/emissive_quad_floor.gltf") +
+                              " --frames 1 --width 8 --height 8 --shadow-res 16 --paths-per-frame 4 -o " +
+                              outputPath("usage_static_%d.exr"));
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_FALSE(contains(r.output, "0 node(s)")) << r.output;
+    EXPECT_TRUE(contains(r.output, "no animation; 2 instance(s) of 2 mesh(es), 0 punctual light(s), 3 camera(s)"))
+        << r.output;
+}
+
 }  // namespace

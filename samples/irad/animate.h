@@ -1,6 +1,6 @@
 // `irad animate`: renders the frames of an animated (or static) scene with Keller's dynamic
 // instant radiosity (irad/dynamic.h): frame k shows the scene at time start + k / fps, one
-// generation of M light paths is re-traced per frame and the last F frames are superposed.
+// generation of M light paths is re-traced per frame and the last H frames are superposed.
 #pragma once
 
 #include <cstdint>
@@ -20,7 +20,7 @@ struct AnimateOptions {
     float fps = 24;
     float start = 0;  // scene time of frame 0, seconds
     bool validation = false;
-    DynamicSettings settings;  // render.*, pathsPerFrame (M, default 16), framesOfHistory (F, 0: l_max)
+    DynamicSettings settings;  // render.*, pathsPerFrame (M, default 16), framesOfHistory (H, 0: l_max)
 };
 
 // Empty on success, else a one-line reason; `help` is set for --help. The options shared with

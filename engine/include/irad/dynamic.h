@@ -1,6 +1,6 @@
 // Instant radiosity in dynamic environments (Keller 1997, the paper's last part): the
-// fixed-length quasi-random walk, one generation of paths re-traced per frame, and the last F
-// frames superposed with weight 1/F.
+// fixed-length quasi-random walk, one generation of paths re-traced per frame, and the last H
+// frames superposed with weight 1/H.
 //
 // Each frame (renderFrame(t)):
 //   1. the scene is posed at t (irad/animation.h; a scene without animation stays as it is);
@@ -8,22 +8,22 @@
 //      the top-level BVH over the instances is rebuilt) and the GPU scene takes the new
 //      transforms (push constants; nothing is uploaded again);
 //   3. one generation of M = pathsPerFrame paths is traced in that state, every path making
-//      exactly l_max = ceil(-log N / log rho-bar) reflections (N = M F, SPEC §2), its VPLs
+//      exactly l_max = ceil(-log N / log rho-bar) reflections (N = M H, SPEC §2), its VPLs
 //      normalised by 1/M, so the generation alone estimates the whole image;
 //   4. only that generation's VPLs are rendered (shadow maps, shading, resolve) into an RGBA32F
 //      frame image of the scene at t;
-//   5. the displayed image is the mean of the last F frame images (weight 1/F; 1/k for the
-//      first k < F frames), summed on the CPU in double and kept as 32-bit floats.
-// The oldest generation leaves as the new one arrives, so no light path is more than F - 1
-// frames old; the default F = l_max keeps every path at most l_max frames old.
+//   5. the displayed image is the mean of the last H frame images (weight 1/H; 1/k for the
+//      first k < H frames), summed on the CPU in double and kept as 32-bit floats.
+// The oldest generation leaves as the new one arrives, so no light path is more than H - 1
+// frames old; the default H = l_max keeps every path at most l_max frames old.
 //
 // Why resolved frames are superposed, not the kept generations re-rendered: a frame then
 // costs M (l_max + 1) VPL passes instead of all N (l_max + 1) of the history, which is the
 // point of the method (on lavapipe the VPL passes are nearly all of the time), and it is
 // Keller's accumulation-buffer scheme exactly. The price is that what the camera sees moving
-// is blurred over the F frames (motion blur), as the indirect light is.
+// is blurred over the H frames (motion blur), as the indirect light is.
 //
-// With a static scene the frames converge, after F frames, to the N = M F path fixed-length
+// With a static scene the frames converge, after H frames, to the N = M H path fixed-length
 // estimate, which estimates the same image as `irad render` with N paths (both are unbiased
 // up to the clamp and the fixed walk's truncation after level l_max, where at most about 1/N
 // of the energy is left); tests/test_dynamic.cpp states how close they come.
@@ -47,7 +47,7 @@ struct DynamicSettings {
     // `paths` and `maxVpls` are not used (see below).
     RenderSettings render;
     uint32_t pathsPerFrame = 16;   // M: light paths re-traced each frame (one generation)
-    uint32_t framesOfHistory = 0;  // F: frames superposed; 0: l_max
+    uint32_t framesOfHistory = 0;  // H: frames superposed; 0: l_max
 };
 
 struct FrameStats {
@@ -74,11 +74,11 @@ public:
     DynamicRenderer& operator=(const DynamicRenderer&) = delete;
 
     // Renders the frame at scene time t (seconds); times need not increase, but the history
-    // always holds the last F frames rendered, whatever their times.
+    // always holds the last H frames rendered, whatever their times.
     Result<Image> renderFrame(double time, FrameStats* stats = nullptr);
 
     int maxLevel() const;             // l_max (levels 0 .. l_max; fewer with max bounces)
-    uint32_t framesOfHistory() const;  // F
+    uint32_t framesOfHistory() const;  // H
     uint32_t pathsPerFrame() const;    // M
     double meanAlbedo() const;         // rho-bar l_max was chosen with (the first pose's)
     // The weights the last renderFrame() gave the frames it superposed, oldest first.

@@ -1,6 +1,6 @@
 // The dynamic renderer (irad/dynamic.h): per frame, pose -> move Embree and the GPU scene ->
 // one generation of the fixed-length walk -> a session on just its VPLs -> the mean of the
-// last F resolved frames.
+// last H resolved frames.
 #include "irad/dynamic.h"
 
 #include <chrono>
@@ -22,6 +22,19 @@ std::string format(double v, int precision = 4) {
     s.precision(precision);
     s << v;
     return s.str();
+}
+
+// What the scene holds. Scene::nodes is kept only for an animated scene (the loader flattens a
+// static one into instances), so a static scene is described by what it places, not by a
+// node count of 0.
+std::string describeContents(const Scene& scene) {
+    const std::string placed = std::to_string(scene.instances.size()) + " instance(s) of " +
+                               std::to_string(scene.meshes.size()) + " mesh(es), " +
+                               std::to_string(scene.lights.size()) + " punctual light(s), " +
+                               std::to_string(scene.cameras.size()) + " camera(s)";
+    if (scene.nodes.empty()) return "no animation; " + placed;
+    return std::to_string(scene.nodes.size()) + " node(s) placing " + placed + "; " +
+           std::to_string(scene.animations.size()) + " animation(s), " + format(animationDuration(scene)) + " s long";
 }
 
 }  // namespace
@@ -53,19 +66,17 @@ Result<std::unique_ptr<DynamicRenderer>> DynamicRenderer::Impl::create(const Vul
 
     const DynamicWalk& w = *m.walk;
     const uint64_t n = uint64_t(w.pathsPerFrame()) * w.framesOfHistory();
-    m.log.lines.push_back("scene: " + scene.source + ": " + std::to_string(scene.nodes.size()) + " node(s), " +
-                          std::to_string(scene.animations.size()) + " animation(s), " +
-                          format(animationDuration(scene)) + " s long");
-    m.log.lines.push_back("derived: rho-bar " + format(w.meanAlbedo()) + "; N = M F = " +
+    m.log.lines.push_back("scene: " + scene.source + ": " + describeContents(scene));
+    m.log.lines.push_back("derived: rho-bar " + format(w.meanAlbedo()) + "; N = M H = " +
                           std::to_string(w.pathsPerFrame()) + " x " + std::to_string(w.framesOfHistory()) + " = " +
                           std::to_string(n) + " paths; l_max = ceil(-log N / log rho-bar) = " +
                           std::to_string(w.maxLevel()) + " (levels 0.." + std::to_string(w.maxLevel()) +
                           ", about " + std::to_string(w.pathsPerFrame() * uint64_t(w.maxLevel() + 1)) +
                           " VPLs per frame)");
     m.log.lines.push_back(std::string("history: ") + std::to_string(w.framesOfHistory()) + " frames superposed" +
-                          (settings.framesOfHistory == 0 ? " (F = l_max: every path at most l_max frames old)"
-                                                         : " (--history)") +
-                          ", weight 1/F each; superposed on the CPU over resolved RGBA32F frames");
+                          (settings.framesOfHistory == 0 ? " (H = l_max: every path at most l_max frames old)"
+                                                         : " (DynamicSettings::framesOfHistory)") +
+                          ", weight 1/H each; superposed on the CPU over resolved RGBA32F frames");
     return std::make_unique<DynamicRenderer>(std::move(impl));
 }
 
@@ -87,7 +98,7 @@ Result<Image> DynamicRenderer::Impl::renderFrame(double time, FrameStats* stats)
 
     auto renderStart = Clock::now();
     // Each frame's passes continue the Halton jitter sequence where the last frame's ended, so
-    // the F superposed frames sample F times as many sub-pixel positions as one.
+    // the H superposed frames sample H times as many sub-pixel positions as one.
     auto session = RenderSession::Impl::beginWithVpls(*ctx, walk->scene(), settings.render, g.vpls, gpuScene,
                                                       jittersUsed);
     if (!session) return session.status();
