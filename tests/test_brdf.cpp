@@ -309,9 +309,10 @@ GpuCpuAgreement compareWithCpu(const Material& material) {
     std::vector<glm::dvec3> expected(size_t(s.width) * s.height, glm::dvec3(0));
     for (uint32_t y = 0; y < s.height; ++y)
         for (uint32_t x = 0; x < s.width; ++x) {
-            glm::vec3 d = rays.direction(x + 0.5 - jx, y + 0.5 - jy);
+            const CameraRay ray = rays.through(x + 0.5 - jx, y + 0.5 - jy);
+            const glm::vec3 d = ray.direction;
             if (!(d.y < 0)) continue;
-            glm::vec3 hit = rays.origin() + d * (-rays.origin().y / d.y);
+            glm::vec3 hit = ray.origin + d * (-ray.origin.y / d.y);
             if (std::abs(hit.x) > 2.0f || std::abs(hit.z) > 2.0f) continue;
             glm::vec3 toLight = lightPos - hit;
             float d2 = glm::dot(toLight, toLight);

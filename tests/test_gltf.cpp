@@ -87,9 +87,8 @@ TEST(GltfValid, EmissiveQuadFloorWithCameras) {
     EXPECT_FALSE(lamp.doubleSided);
     EXPECT_TRUE(scene.lights.empty());
 
-    // The orthographic camera is skipped; the others come in node order although the scene
-    // lists them in reverse.
-    ASSERT_EQ(scene.cameras.size(), 2u);
+    // The cameras come in node order although the scene lists them in reverse.
+    ASSERT_EQ(scene.cameras.size(), 3u);
     EXPECT_EQ(scene.cameras[0].name, "main");
     EXPECT_FLOAT_EQ(scene.cameras[0].yfov, 0.6f);
     expectMat4Near(scene.cameras[0].cameraToWorld, {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 1, 4, 1}, "main camera");
@@ -98,6 +97,11 @@ TEST(GltfValid, EmissiveQuadFloorWithCameras) {
     // Its node scales by (2, 3, 4): the camera frame keeps only the rotation and position.
     expectMat4Near(scene.cameras[1].cameraToWorld, {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 2, 0, 0, 1},
                    "scaled camera");
+    EXPECT_EQ(scene.cameras[0].projection, Projection::Perspective);
+    EXPECT_EQ(scene.cameras[2].name, "plan");
+    EXPECT_EQ(scene.cameras[2].projection, Projection::Orthographic);
+    EXPECT_FLOAT_EQ(scene.cameras[2].xmag, 1.0f);
+    EXPECT_FLOAT_EQ(scene.cameras[2].ymag, 1.0f);
 }
 
 TEST(GltfValid, MeshInstancedByTwoNodesIsStoredOnce) {

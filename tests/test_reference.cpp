@@ -130,8 +130,8 @@ public:
         for (uint32_t y = 0; y < height_; ++y)
             for (uint32_t x = 0; x < width_; ++x)
                 for (int i = 0; i < n * n; ++i) {
-                    glm::vec3 d = cameraRays.direction(x + (i % n + 0.5) / n, y + (i / n + 0.5) / n);
-                    RayHit hit = (*rays)->intersect(cameraRays.origin(), d);
+                    const CameraRay ray = cameraRays.through(x + (i % n + 0.5) / n, y + (i / n + 0.5) / n);
+                    RayHit hit = (*rays)->intersect(ray.origin, ray.direction);
                     EXPECT_TRUE(hit.hit);
                     sum += f(geometry_.surfacePoint(hit.instance, hit.primitive, hit.triangle, hit.u, hit.v));
                 }

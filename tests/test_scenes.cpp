@@ -36,7 +36,7 @@ TEST_P(ValidScene, RendersFiniteLitImage) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, ValidScene,
-                         ::testing::Values("emissive_quad_floor.gltf", "instanced.gltf", "textured_quad.gltf",
+                         ::testing::Values("emissive_quad_floor.gltf", "orthographic_camera.gltf", "instanced.gltf", "textured_quad.gltf",
                                            "punctual_lights.gltf", "non_indexed.gltf", "strip_fan.gltf",
                                            "sparse.gltf", "ubyte_indices_no_normals.glb"),
                          [](const auto& info) {

@@ -110,6 +110,7 @@ uint64_t sceneContentHash(const Scene& scene) {
     for (const Camera& c : scene.cameras) {
         addMatrix(h, c.cameraToWorld);
         h.f32(c.yfov);
+        if (c.projection == Projection::Orthographic) h.text("orthographic").f32(c.ymag).f32(c.xmag);
     }
     return h.digest();
 }

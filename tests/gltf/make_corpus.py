@@ -189,6 +189,20 @@ def emissive_quad_floor():
     g.write_gltf(VALID / "emissive_quad_floor.gltf")
 
 
+def orthographic_camera():
+    """The lit floor seen by an orthographic camera from in front and 50 degrees above, the
+    lamp's dark back in front of the floor's far edge."""
+    g = lit_floor()
+    g.doc["extensionsUsed"] = ["KHR_materials_emissive_strength"]
+    g.doc["cameras"] = [{"name": "side view", "type": "orthographic",
+                         "orthographic": {"xmag": 1.1, "ymag": 1.1, "znear": 0.1, "zfar": 20}}]
+    angle = -math.atan2(2.4, 2.0)
+    g.node(name="orthographic camera", camera=0, translation=[0, 2.4, 2.0],
+           rotation=[math.sin(angle / 2), 0.0, 0.0, math.cos(angle / 2)])
+    g.scene([0, 1, 2])
+    g.write_gltf(VALID / "orthographic_camera.gltf")
+
+
 def instanced():
     g = Gltf()
     g.material("lamp", **LAMP_MATERIAL)
@@ -377,6 +391,15 @@ def lights_with(lights):
     return edit
 
 
+def orthographic_with(**magnifications):
+    def edit(g):
+        g.doc["cameras"] = [{"name": "plan", "type": "orthographic",
+                             "orthographic": dict(znear=0.1, zfar=10, **magnifications)}]
+        g.node(name="plan camera", camera=0, translation=[0, 1, 3])
+        g.doc["scenes"][0]["nodes"].append(len(g.doc["nodes"]) - 1)
+    return edit
+
+
 def write_malformed_gltf():
     # Floor: POSITION 0, NORMAL 1, indices 2 (USHORT, 6). Lamp: 3, 4, 5. Nodes 0 and 1.
     malformed("accessor_past_buffer", set_accessor(0, count=5))
@@ -410,6 +433,8 @@ def write_malformed_gltf():
     malformed("spot_cone_inverted",
               lights_with([{"type": "spot", "spot": {"innerConeAngle": 0.7, "outerConeAngle": 0.3}}]))
     malformed("unknown_light_type", lights_with([{"type": "area"}]))
+    malformed("orthographic_zero_ymag", orthographic_with(xmag=1, ymag=0))
+    malformed("orthographic_negative_xmag", orthographic_with(xmag=-1, ymag=1))
     malformed("sparse_index_out_of_range", lambda g: g.doc["accessors"][0].update(sparse={
         "count": 1, "indices": {"bufferView": g.view(bytes([9])), "componentType": UBYTE},
         "values": {"bufferView": g.view(struct.pack("<3f", 1, 2, 3))}}))
@@ -451,6 +476,7 @@ def main():
     VALID.mkdir(exist_ok=True)
     MALFORMED.mkdir(exist_ok=True)
     emissive_quad_floor()
+    orthographic_camera()
     instanced()
     textured_quad()
     ubyte_indices_no_normals()

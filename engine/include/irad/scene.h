@@ -92,9 +92,18 @@ struct Light {
     std::string name;
 };
 
+enum class Projection { Perspective, Orthographic };
+
+// Either kind sees what lies in front of its plane; glTF's znear and zfar are not used (the
+// perspective projection is infinite, the orthographic depth range covers the scene).
 struct Camera {
     Mat4 cameraToWorld;  // looks down -Z, +Y up (glTF)
-    float yfov = 0.78539816f;  // radians
+    Projection projection = Projection::Perspective;
+    float yfov = 0.78539816f;  // perspective: vertical field of view, radians
+    // Orthographic (glTF's ymag, xmag): half the view's height and width in scene units. The
+    // image's aspect sets the width, as it does for a perspective camera, so xmag only names
+    // the file's intent (the log reports it when it differs from ymag).
+    float ymag = 1.0f, xmag = 1.0f;
     std::string name;
 };
 

@@ -77,8 +77,8 @@ Result<Image> renderClampCompensation(const Scene& scene, const RenderSettings& 
                 for (uint32_t k = 0; k < spp; ++k) {
                     // The passes' sub-pixel jitters (RenderSession::writeCameras): Halton (2, 3).
                     double jx = RadicalInverse(0, k + 1) - 0.5, jy = RadicalInverse(1, k + 1) - 0.5;
-                    glm::vec3 d = cameraRays.direction(x + 0.5 - jx, y + 0.5 - jy);
-                    sum += glm::dvec3(tracer.sample(cameraRays.origin(), d, rng, counters));
+                    const CameraRay ray = cameraRays.through(x + 0.5 - jx, y + 0.5 - jy);
+                    sum += glm::dvec3(tracer.sample(ray.origin, ray.direction, rng, counters));
                 }
                 float* p = image.pixel(x, y);
                 for (int c = 0; c < 3; ++c) p[c] = float(sum[c] / spp);

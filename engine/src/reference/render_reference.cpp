@@ -30,7 +30,8 @@ void renderPixel(const PathTracer& tracer, const CameraRays& camera, const Refer
     uint32_t covered = 0;
     for (uint32_t k = 0; k < s.samplesPerPixel; ++k) {
         double x = px + rng.nextDouble(), y = py + rng.nextDouble();
-        PathSample sample = tracer.trace(camera.origin(), camera.direction(x, y), rng);
+        const CameraRay ray = camera.through(x, y);
+        PathSample sample = tracer.trace(ray.origin, ray.direction, rng);
         sum += glm::dvec3(sample.radiance);
         covered += sample.hitGeometry ? 1 : 0;
     }

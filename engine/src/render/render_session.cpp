@@ -355,7 +355,7 @@ void RenderSession::Impl::writeCameras() {
         const uint64_t k = uint64_t(p) + 1 + jitterOffset;  // jitterOffset: 0 but for beginWithVpls
         glm::vec2 jitter(float(RadicalInverse(0, k)) - 0.5f, float(RadicalInverse(1, k)) - 0.5f);
         out[p].clipFromWorld = jitteredClipFromWorld(camera, settings.width, settings.height, jitter);
-        out[p].position = glm::vec4(camera.position, 1);
+        out[p].position = glm::vec4(viewerPosition(camera, geometry->radius()), 1);
     }
 }
 
@@ -436,8 +436,8 @@ Result<Image> RenderSession::Impl::readback() {
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     IRAD_VK_TRY(vkResetCommandBuffer(cmd, 0));
     IRAD_VK_TRY(vkBeginCommandBuffer(cmd, &begin));
-    resolve->record(cmd, float(passes) / float(done), camera.position,
-                    2.0f * std::tan(0.5f * camera.yfov) / float(settings.height));
+    resolve->record(cmd, float(passes) / float(done), viewerPosition(camera, geometry->radius()),
+                    pixelFootprintPerDistance(camera, settings.height, geometry->radius()));
     IRAD_VK_TRY(vkEndCommandBuffer(cmd));
     if (Status s = ctx->submitAndWait(cmd); !s) return s;
     Image image = resolve->image();

@@ -9,18 +9,19 @@
 //
 // Read: TRIANGLES, TRIANGLE_STRIP and TRIANGLE_FAN primitives (the last two as lists); POSITION
 // and NORMAL as float VEC3, TEXCOORD_0 as float or normalized unsigned VEC2; sparse accessors;
-// node matrices and TRS; perspective cameras; KHR_lights_punctual and
+// node matrices and TRS; perspective and orthographic cameras; KHR_lights_punctual and
 // KHR_materials_emissive_strength; animations of node translation, rotation and scale with
 // STEP, LINEAR and CUBICSPLINE samplers, into Scene::nodes and Scene::animations (the scene
 // itself is the rest pose; irad/animation.h poses it). Left out, on purpose: POINTS and LINES
 // primitives and primitives without POSITION (glTF says such primitives are not rendered),
-// orthographic cameras, skins, morph targets and their "weights" channels, textures read
+// skins, morph targets and their "weights" channels, textures read
 // through a TEXCOORD other than 0 and textures without a core image source (the material is
 // then read without that texture). A file that *requires* any other extension is refused.
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <exception>
 #include <filesystem>
@@ -71,6 +72,13 @@ std::string describeMesh(int index, const std::string& name) {
 std::string describe(const char* kind, int index, const std::string& name) {
     std::string text = std::string(kind) + " " + std::to_string(index);
     return name.empty() ? text : text + " ('" + name + "')";
+}
+
+// A number from the file as a person would write it: 0.5, 1e+30, nan.
+std::string formatNumber(double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", v);
+    return text;
 }
 
 template <class T>
@@ -372,6 +380,7 @@ private:
     Status placeNodeContents(int nodeIndex, const glm::dmat4& world);
     Result<int> punctualLightIndex(int nodeIndex) const;
     Result<Light> convertLight(int lightIndex, int nodeIndex, const glm::dmat4& world) const;
+    Result<Camera> convertCamera(int cameraIndex, int nodeIndex, const glm::dmat4& world) const;
 
     // Animations (after the nodes: they need what each node places).
     Result<std::vector<float>> readAnimationFloats(int index, const std::string& role, int type,
@@ -882,6 +891,34 @@ Result<Light> GltfConverter::convertLight(int lightIndex, int nodeIndex, const g
     return out;
 }
 
+// A perspective camera's yfov is validateScene's to check (it applies to scenes built in code
+// too); an orthographic camera's magnifications are checked here, where the file can be named.
+Result<Camera> GltfConverter::convertCamera(int cameraIndex, int nodeIndex, const glm::dmat4& world) const {
+    const tinygltf::Camera& camera = model_.cameras[size_t(cameraIndex)];
+    const tinygltf::Node& node = model_.nodes[size_t(nodeIndex)];
+    const std::string who = describe("camera", cameraIndex, camera.name);
+    auto frame = orthonormalFrame(world);
+    if (!frame) return fail(describe("node", nodeIndex, node.name) + " carries " + who + " with a degenerate transform");
+    Camera out;
+    out.cameraToWorld = toMat4(*frame);
+    out.name = camera.name.empty() ? node.name : camera.name;
+    if (camera.type == "perspective") {
+        out.yfov = float(camera.perspective.yfov);
+        return out;
+    }
+    if (camera.type != "orthographic")
+        return fail(who + " has type '" + camera.type + "'; expected perspective or orthographic");
+    const double xmag = camera.orthographic.xmag, ymag = camera.orthographic.ymag;
+    // glTF: must not be zero, should not be negative. A negative one would mirror the image.
+    if (!(ymag > 0 && std::isfinite(ymag)) || !(xmag > 0 && std::isfinite(xmag)))
+        return fail(who + " is orthographic with xmag " + formatNumber(xmag) + ", ymag " + formatNumber(ymag) +
+                    "; irad needs both finite and > 0");
+    out.projection = Projection::Orthographic;
+    out.xmag = float(xmag);
+    out.ymag = float(ymag);
+    return out;
+}
+
 // What one node places in the world: a mesh instance, a camera, a light.
 Status GltfConverter::placeNodeContents(int nodeIndex, const glm::dmat4& world) {
     const tinygltf::Node& node = model_.nodes[size_t(nodeIndex)];
@@ -897,17 +934,9 @@ Status GltfConverter::placeNodeContents(int nodeIndex, const glm::dmat4& world) 
         if (!inRange(node.camera, model_.cameras))
             return fail(who + " uses camera " + std::to_string(node.camera) + ", which does not exist (cameras: " +
                         std::to_string(model_.cameras.size()) + ")");
-        const tinygltf::Camera& camera = model_.cameras[size_t(node.camera)];
-        // Orthographic cameras are skipped: the renderer has only perspective projection.
-        if (camera.type == "perspective") {
-            auto frame = orthonormalFrame(world);
-            if (!frame) return fail(who + " carries a camera with a degenerate transform");
-            Camera out;
-            out.cameraToWorld = toMat4(*frame);
-            out.yfov = float(camera.perspective.yfov);
-            out.name = camera.name.empty() ? node.name : camera.name;
-            camerasByNode_.push_back({nodeIndex, std::move(out)});
-        }
+        auto camera = convertCamera(node.camera, nodeIndex, world);
+        if (!camera) return camera.status();
+        camerasByNode_.push_back({nodeIndex, std::move(*camera)});
     }
     auto lightIndex = punctualLightIndex(nodeIndex);
     if (!lightIndex) return lightIndex.status();

@@ -166,8 +166,16 @@ private:
             const Camera& camera = scene_.cameras[c];
             const std::string who = describe("camera", c, camera.name);
             if (!isFinite(camera.cameraToWorld)) return fail(who + " has a non-finite transform");
-            if (!(camera.yfov > 0 && camera.yfov < 3.1415926f))
+            if (camera.projection == Projection::Orthographic) {
+                if (!(camera.ymag > 0 && std::isfinite(camera.ymag)))
+                    return fail(who + " is orthographic with ymag " + std::to_string(camera.ymag) +
+                                "; expected a finite ymag > 0");
+                if (!(camera.xmag > 0 && std::isfinite(camera.xmag)))
+                    return fail(who + " is orthographic with xmag " + std::to_string(camera.xmag) +
+                                "; expected a finite xmag > 0");
+            } else if (!(camera.yfov > 0 && camera.yfov < 3.1415926f)) {
                 return fail(who + " has yfov " + std::to_string(camera.yfov) + "; expected 0 < yfov < pi");
+            }
         }
         return {};
     }

@@ -126,8 +126,9 @@ std::vector<ViewPoint> traceVisiblePoints(const SceneGeometry& geometry, const R
     CameraRays primary(camera, s.width, s.height);
     std::vector<ViewPoint> points;
     for (uint64_t i = 1; i <= s.visiblePoints; ++i) {
-        glm::vec3 dir = primary.direction(RadicalInverse(0, i) * s.width, RadicalInverse(1, i) * s.height);
-        RayHit hit = rays.intersect(primary.origin(), dir);
+        const CameraRay ray = primary.through(RadicalInverse(0, i) * s.width, RadicalInverse(1, i) * s.height);
+        const glm::vec3 dir = ray.direction;
+        RayHit hit = rays.intersect(ray.origin, dir);
         if (!hit.hit) continue;
         SurfacePoint sp = geometry.surfacePoint(hit.instance, hit.primitive, hit.triangle, hit.u, hit.v);
         if (glm::dot(sp.geometricNormal, dir) > 0) {
@@ -263,23 +264,18 @@ private:
 // on surfaces the camera sees (in the frustum, facing it, unoccluded).
 double visibleFirstBounceFraction(const RayScene& rays, const CameraSetup& camera, const PlacementSettings& s,
                                   const std::vector<Vpl>& pilot, float radius, uint64_t& traced) {
-    double tanHalf = std::tan(0.5 * double(camera.yfov)), aspect = double(s.width) / double(s.height);
+    const float aspect = float(s.width) / float(s.height);
     double total = 0, seen = 0;
     for (const Vpl& v : pilot) {
         if (v.kind != VplKind::Surface || v.level != 1) continue;
         double flux = fluxOf(v, radius);
         total += flux;
-        glm::vec3 view = glm::vec3(camera.worldToView * glm::vec4(v.position, 1.0f));
-        double depth = -double(view.z);
-        if (!(depth > 0) || std::abs(view.x) > depth * tanHalf * aspect || std::abs(view.y) > depth * tanHalf)
-            continue;
-        glm::vec3 toCamera = camera.position - v.position;
-        float distance = glm::length(toCamera);
-        if (!(distance > 0) || glm::dot(v.normal, toCamera) <= 0) continue;
-        glm::vec3 dir = toCamera / distance;
+        glm::vec3 dir;
+        float distance;
+        if (!pathToCamera(camera, v.position, aspect, dir, distance) || glm::dot(v.normal, dir) <= 0) continue;
         glm::vec3 from = offsetRayOrigin(v.position, v.normal, dir, radius);
         ++traced;
-        if (!rays.occluded(from, dir, glm::length(camera.position - from))) seen += flux;
+        if (!rays.occluded(from, dir, distanceToCamera(camera, from))) seen += flux;
     }
     return total > 0 ? seen / total : -1.0;
 }
