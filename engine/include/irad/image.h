@@ -21,7 +21,8 @@ struct Image {
 };
 
 // OpenEXR, RGBA 32-bit float, ZIP (lossless). Writes to "<path>.tmp-<pid>" and renames, so a
-// failed write never leaves a partial file behind.
+// failed write never leaves a partial file behind. A `path` that is a symbolic link is written
+// through: the file it names is replaced and the link kept (writePng does the same).
 Status writeExr(const Image& image, const std::string& path);
 // Any scanline or tiled file with R, G and B channels of any pixel type; A is 1 when absent.
 // The image covers the file's data window.

@@ -18,6 +18,7 @@
 #include <OpenEXR/ImfStdIO.h>
 #include <OpenEXR/ImfVersion.h>
 
+#include "image/write_target.h"
 #include "irad/image.h"
 
 namespace irad {
@@ -28,11 +29,6 @@ constexpr const char* kChannelNames[kChannels] = {"R", "G", "B", "A"};
 
 Status fileFailure(const std::string& path, const std::string& what) {
     return Status::failure(path + ": " + what);
-}
-
-// Unique per process, so two processes writing the same path never share a temporary file.
-std::string temporaryPath(const std::string& path) {
-    return path + ".tmp-" + std::to_string(getpid());
 }
 
 // Interleaved RGBA slices over the image's storage; `base` is the first float of the pixel at
@@ -95,7 +91,8 @@ Status writeExr(const Image& image, const std::string& path) {
     if (!isWellFormed(image))
         return fileFailure(path, "image is empty or its pixel storage does not match its size");
 
-    const std::string temporary = temporaryPath(path);
+    const std::string target = writeTarget(path);  // through a symbolic link, the file it names
+    const std::string temporary = temporaryFor(target);
     std::ofstream stream(temporary, std::ios::binary | std::ios::trunc);
     if (!stream)
         return fileFailure(path, std::string("cannot create file: ") + std::strerror(errno));
@@ -108,7 +105,7 @@ Status writeExr(const Image& image, const std::string& path) {
     }
     stream.close();  // flushes: a full disk shows up here
     if (!stream) return discardTemporary(temporary, path, "cannot write file");
-    if (std::rename(temporary.c_str(), path.c_str()) != 0)
+    if (std::rename(temporary.c_str(), target.c_str()) != 0)
         return discardTemporary(temporary, path,
                                 std::string("cannot replace file: ") + std::strerror(errno));
     return {};

@@ -12,6 +12,7 @@
 #include <stb_image_write.h>
 
 #include "image/srgb.h"
+#include "image/write_target.h"
 #include "irad/image.h"
 
 namespace irad {
@@ -21,11 +22,6 @@ constexpr int kPreviewChannels = 3;
 
 Status fileFailure(const std::string& path, const std::string& what) {
     return Status::failure(path + ": " + what);
-}
-
-// Unique per process, so two processes writing the same path never share a temporary file.
-std::string temporaryPath(const std::string& path) {
-    return path + ".tmp-" + std::to_string(getpid());
 }
 
 std::vector<uint8_t> previewPixels(const Image& image, float exposure) {
@@ -60,10 +56,11 @@ bool isWellFormed(const Image& image) {
            image.rgba.size() == size_t(image.width) * image.height * 4;
 }
 
-// Writes all of `bytes` to a temporary file and renames it over `path`; on any failure the
-// temporary file is removed and `path` is untouched.
+// Writes all of `bytes` to a temporary file and renames it over `path` (through a symbolic
+// link, the file it names); on any failure the temporary file is removed and `path` is untouched.
 Status replaceFile(const std::string& path, const std::vector<uint8_t>& bytes) {
-    const std::string temporary = temporaryPath(path);
+    const std::string target = writeTarget(path);
+    const std::string temporary = temporaryFor(target);
     FILE* file = std::fopen(temporary.c_str(), "wb");
     if (!file) return fileFailure(path, std::string("cannot create file: ") + std::strerror(errno));
     const bool written = std::fwrite(bytes.data(), 1, bytes.size(), file) == bytes.size();
@@ -74,7 +71,7 @@ Status replaceFile(const std::string& path, const std::vector<uint8_t>& bytes) {
         std::remove(temporary.c_str());
         return fileFailure(path, std::string("cannot write file: ") + std::strerror(error));
     }
-    if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    if (std::rename(temporary.c_str(), target.c_str()) != 0) {
         const int error = errno;
         std::remove(temporary.c_str());
         return fileFailure(path, std::string("cannot replace file: ") + std::strerror(error));
