@@ -144,8 +144,9 @@ void expectFailure(const std::string& args, std::initializer_list<const char*> f
     const std::string line = code == 2 ? text.substr(0, text.find('\n')) : text.substr(text.rfind('\n') + 1);
     EXPECT_EQ(line.rfind("irad: ", 0), 0u) << r.output;
     for (const char* f : fragments) EXPECT_NE(line.find(f), std::string::npos) << "'" << f << "' not in: " << line;
-    if (code == 2) {
-        EXPECT_NE(r.output.find("usage: irad animate"), std::string::npos) << r.output;
+    if (code == 2) {  // one line, then where the usage is, not the usage itself
+        EXPECT_NE(r.output.find("see irad animate --help"), std::string::npos) << r.output;
+        EXPECT_EQ(r.output.find("usage: irad animate"), std::string::npos) << r.output;
     }
     EXPECT_TRUE(filesIn(dir).empty()) << args;
 }

@@ -117,6 +117,8 @@ TEST(CliExtremes, ZeroNegativeAndNonNumericValuesAreUsageErrors) {
     expectFailure("render --clamp nan", {"--clamp"}, 2);
     expectFailure("render --clamp inf", {"--clamp"}, 2);
     expectFailure("render --clamp 1e39", {"--clamp"}, 2);
+    expectFailure("render --clamp 2.5", {"--clamp", "0..2"}, 2);
+    expectFailure("render --clamp 1e20", {"--clamp", "0..2"}, 2);
     expectFailure("render --exposure inf", {"--exposure"}, 2);
     expectFailure("render --width", {"--width"}, 2);  // a value is missing
     expectFailure("reference --spp 0", {"--spp"}, 2);

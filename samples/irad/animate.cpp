@@ -11,6 +11,7 @@
 #include "cli_args.h"
 #include "irad/image.h"
 #include "irad/renderer.h"
+#include "output_files.h"
 #include "scene_source.h"
 #include "setting_names.h"
 
@@ -25,8 +26,10 @@ const char* kAnimateUsage =
     "  SCENE               .gltf/.glb file (its glTF animation), builtin:animated-cornell-box (a 4 s\n"
     "                      animation), or a static one: builtin:cornell-box (default), builtin:furnace,\n"
     "                      builtin:point-light-sphere\n"
-    "  -o, --output PATTERN  OpenEXR frames; one printf integer conversion (%d, %04d) takes the frame number\n"
-    "  --png PATTERN       sRGB previews beside them, same kind of pattern\n"
+    "  -o, --output PATTERN  OpenEXR frames, a .exr name; one printf integer conversion (%d, %04d) takes\n"
+    "                      the frame number\n"
+    "  --png PATTERN       sRGB previews beside them, same kind of pattern, a .png name; every frame's\n"
+    "                      files are checked before the first frame: none may be another's\n"
     "  --exposure E        preview exposure in stops (default 0)\n"
     "  --frames F          frames to render (default 48)\n"
     "  --fps R             frames per second of scene time (default 24)\n"
@@ -60,10 +63,33 @@ std::string checkPattern(const char* option, const std::string& pattern) {
     return path ? std::string() : std::string(option) + ": " + path.message();
 }
 
-// "irad: <message>" on stderr, the usage after a usage error (code 2); returns the exit code.
+// "irad: <message>" on stderr, after a usage error (code 2) a pointer to the usage; returns the
+// exit code.
 int report(int code, const std::string& message) {
-    std::fprintf(stderr, "irad: %s\n%s", inCliTerms(message).c_str(), code == 2 ? kAnimateUsage : "");
+    std::fprintf(stderr, "irad: %s\n", inCliTerms(message).c_str());
+    if (code == 2) std::fprintf(stderr, "%s\n", seeHelp("animate").c_str());
     return code;
+}
+
+// Every file the frames will write, named by option and frame, so that a pattern pair that
+// meets at some frame (out_%d.exr and out_%02d.exr at frame 10) is found before frame 0.
+// (The extensions are the patterns', checked on them: see patternOutputs.)
+std::vector<OutputFile> frameOutputs(const AnimateOptions& opt) {
+    std::vector<OutputFile> files;
+    files.reserve(size_t(opt.frames) * (opt.png.empty() ? 1 : 2));
+    for (uint32_t k = 0; k < opt.frames; ++k) {
+        const std::string frame = " (frame " + std::to_string(k) + ")";
+        files.push_back({"-o" + frame, *framePath(opt.output, k), ""});
+        if (!opt.png.empty()) files.push_back({"--png" + frame, *framePath(opt.png, k), ""});
+    }
+    return files;
+}
+
+// The patterns themselves, for their extensions.
+std::vector<OutputFile> patternOutputs(const AnimateOptions& opt) {
+    std::vector<OutputFile> files{{"-o", opt.output, ".exr"}};
+    if (!opt.png.empty()) files.push_back({"--png", opt.png, ".png"});
+    return files;
 }
 
 double secondsFrom(std::chrono::steady_clock::time_point t) {
@@ -119,6 +145,10 @@ int runAnimate(const std::vector<std::string>& args) {
         std::printf("%s", kAnimateUsage);
         return 0;
     }
+    const std::vector<OutputFile> outputs = frameOutputs(opt);
+    if (std::string e = outputUsageError(patternOutputs(opt)); !e.empty()) return report(2, e);
+    if (std::string e = outputUsageError(outputs); !e.empty()) return report(2, e);
+    if (std::string e = outputWriteError(outputs); !e.empty()) return report(1, e);
     auto scene = loadScene(opt.scene);
     if (!scene) return report(1, scene.message());
     if (!isAnimated(*scene))

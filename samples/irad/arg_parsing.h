@@ -59,12 +59,34 @@ Handler choiceOption(Result<T> (*parse)(const std::string&), T& target) {
     };
 }
 
-// Walks argv: options from the table take one value each; the rest are positionals.
+// "--width=32" as the option "--width" with the value "32"; false for anything else (a
+// positional, "-o", an option without '=').
+inline bool splitAttachedValue(const std::string& arg, std::string& name, std::string& value) {
+    const size_t eq = arg.find('=');
+    if (arg.rfind("--", 0) != 0 || eq == std::string::npos || eq < 3) return false;
+    name = arg.substr(0, eq);
+    value = arg.substr(eq + 1);
+    return true;
+}
+
+// Walks argv: options from the table take one value each, as the next argument or attached
+// with '=' (--width=32); the rest are positionals, and so is everything after "--".
 inline std::string walkArgs(const std::vector<std::string>& args, const std::map<std::string, Handler>& options,
                             const std::map<std::string, std::function<void()>>& flags,
                             std::vector<std::string>& positionals, bool& help) {
     for (size_t i = 0; i < args.size(); ++i) {
         const std::string& a = args[i];
+        if (a == "--") {
+            positionals.insert(positionals.end(), args.begin() + long(i) + 1, args.end());
+            return {};
+        }
+        if (std::string name, value; splitAttachedValue(a, name, value)) {
+            if (flags.count(name)) return name + " takes no value, got '" + a + "'";
+            auto o = options.find(name);
+            if (o == options.end()) return "unknown option '" + name + "'";
+            if (std::string e = o->second(value); !e.empty()) return e;
+            continue;
+        }
         if (a == "-h" || a == "--help") {
             help = true;
             return {};

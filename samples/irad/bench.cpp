@@ -16,6 +16,7 @@
 #include "irad/compare.h"
 #include "irad/image.h"
 #include "irad/reference.h"
+#include "output_files.h"
 #include "plot.h"
 #include "progress_bar.h"
 #include "reference_cache.h"
@@ -508,13 +509,15 @@ void Bench::plot(const std::string& path) {
 
 int Bench::run() {
     loadStart_ = loadAverage();
+    // The directory is made only when there are results to put in it, so that a bench that is
+    // interrupted or fails leaves none behind; whether it can be made is known now.
+    if (std::string e = directoryWriteError(opt_.outDir); !e.empty())
+        return std::fprintf(stderr, "irad: %s\n", e.c_str()), 1;
     sceneName_ = sceneDisplayName(opt_.scene);
     auto scene = loadScene(opt_.scene);
     if (!scene) return std::fprintf(stderr, "irad: %s\n", scene.message().c_str()), 1;
     scene_ = std::move(*scene);
     sceneHash_ = hex64(sceneContentHash(scene_));
-    if (!makeDirectories(opt_.outDir))
-        return std::fprintf(stderr, "irad: %s: cannot create directory: %s\n", opt_.outDir.c_str(), std::strerror(errno)), 1;
     base_ = opt_.base;
     base_.width = opt_.width, base_.height = opt_.height;
     base_.paths = opt_.basePaths;
@@ -566,6 +569,8 @@ int Bench::run() {
     }
     if (!ok || !error_.empty()) return std::fprintf(stderr, "irad: %s\n", inCliTerms(error_).c_str()), 1;
 
+    if (!makeDirectories(opt_.outDir))
+        return std::fprintf(stderr, "irad: %s: cannot create directory: %s\n", opt_.outDir.c_str(), std::strerror(errno)), 1;
     const std::string csv = opt_.outDir + "/bench.csv", png = opt_.outDir + "/bench.png",
                       txt = opt_.outDir + "/summary.txt";
     if (Status st = writeBenchCsv(rows_, csv); !st) return std::fprintf(stderr, "irad: %s\n", st.message().c_str()), 1;

@@ -17,14 +17,19 @@ const char* kMainUsage =
     "  compare    error of an image against a reference (SPEC section 3)\n"
     "  bench      speed versus accuracy: sweep the settings, measure, plot, pick a target error\n"
     "  animate    frames of an animated scene over time (Keller's dynamic instant radiosity)\n"
-    "Run 'irad <command> --help' for a command's options.\n";
+    "Run 'irad <command> --help' for a command's options. Options take their value as the next\n"
+    "argument or attached (--width=64); '--' ends the options.\n";
 
 const char* kRenderUsage =
     "usage: irad render [SCENE] -o OUT.exr [options]\n"
+    "  Options take their value as the next argument or attached (--width=64); '--' ends the options.\n"
     "  SCENE               .gltf/.glb file, or builtin:cornell-box (default), builtin:furnace,\n"
     "                      builtin:point-light-sphere, builtin:door, builtin:animated-cornell-box\n"
-    "  -o, --output FILE   OpenEXR output, RGBA float (default cornell.exr)\n"
-    "  --png FILE          sRGB preview beside it (default cornell.png when run with no arguments)\n"
+    "  -o, --output FILE   OpenEXR output, RGBA float; must end in .exr (default: named after the built-in\n"
+    "                      scene, cornell.exr for the Cornell box). A symbolic link is written through\n"
+    "  --png FILE          sRGB preview beside it, a .png name (default cornell.png when run with no\n"
+    "                      arguments). Every output is checked before any work: a bad or shared path is\n"
+    "                      refused and nothing is written\n"
     "  --exposure E        preview exposure in stops (default 0)\n"
     "  --width W --height H  image size (default 512 x 512)\n"
     "  --paths N           light paths (default 256)\n"
@@ -32,7 +37,7 @@ const char* kRenderUsage =
     "  --seed S            seed of the scrambled and random samplers (default 0)\n"
     "  --max-bounces B     reflections on the way to the camera; 0: emitters only (default: no limit)\n"
     "  --max-vpls M        VPL budget (default 10 N, which does not bind for rho-bar <= 0.9)\n"
-    "  --clamp C           bound G <= 1/(C R)^2, R the scene radius; 0: off (default 0.1)\n"
+    "  --clamp C           bound G <= 1/(C R)^2, R the scene radius, 0..2; 0: off (default 0.1)\n"
     "  --clamp-kind K      geometry: G <= 1/(C R)^2 (default) | distance: d >= C R in G (Mitsuba's)\n"
     "  --compensate SPP    add back what the clamp removed (Kollig & Keller 2004), traced on the CPU\n"
     "                      with SPP gather paths per pixel (default 0: off)\n"
@@ -70,7 +75,19 @@ const char* kReferenceUsage =
 
 const char* kCompareUsage =
     "usage: irad compare IMAGE.exr REFERENCE.exr [--error-image ERR.png]\n"
-    "  prints relRMSE first, then relRMSE_lit, relMSE, the mean ratios and the largest error\n";
+    "  Prints, one per line (x the image, r the reference, over R, G and B; r-bar the mean of r):\n"
+    "  relRMSE         sqrt(mean (x - r)^2) / r-bar over all pixels\n"
+    "  relRMSE_lit     the same over the lit pixels: those whose largest reference channel is at most\n"
+    "                  4x the reference's 95th percentile (directly seen emitters left out); the\n"
+    "                  headline figure\n"
+    "  relMSE          mean (x - r)^2 / (r^2 + (0.1 r-bar)^2): relative, robust to bright pixels\n"
+    "  mean_ratio      x-bar / r-bar per channel, whole image; mean_ratio_lit: over the lit pixels\n"
+    "                  (energy lost below 1, gained above)\n"
+    "  lit_fraction    the share of pixels in the lit set\n"
+    "  max_abs_error   the largest |x - r| over the channels, and its pixel (x y, from the top left)\n"
+    "  --error-image ERR.png  a false-colour map (.png) of e = mean over RGB of |x - r| / (r + 0.1 r-bar):\n"
+    "                  black e = 0, blue 0.25, green 0.5, yellow 0.75, white e >= 1 (and NaN),\n"
+    "                  brighter where the error is larger\n";
 
 const char* kBenchUsage =
     "usage: irad bench [SCENE] [-o DIR] [options]\n"
@@ -110,6 +127,36 @@ const char* kBenchUsage =
     "                        --height if given, else at the CSV's largest size)\n"
     "  --validation          enable the Vulkan validation layer (also IRAD_VALIDATION=1)\n";
 
+std::string seeHelp(const std::string& command) {
+    return command.empty() ? "see irad --help" : "see irad " + command + " --help";
+}
+
+namespace {
+
+// 0 .. kMaxClamp: beyond the scene's diameter a clamp distance clamps every pair of points.
+bool parseClamp(const std::string& text, float& out) {
+    float v;
+    if (!parseFloat(text, v) || !(v >= 0 && v <= kMaxClamp)) return false;
+    out = v;
+    return true;
+}
+
+std::string clampOption(const std::string& value, float& target) {
+    if (parseClamp(value, target)) return {};
+    char range[64];
+    std::snprintf(range, sizeof range, "0..%g", double(kMaxClamp));
+    return std::string("--clamp expects a number in ") + range +
+           " (C R, R the scene radius, beyond the scene's diameter 2 R would clamp every pair), got '" + value + "'";
+}
+
+// "builtin:furnace" -> furnace.exr; the Cornell box, irad's default scene, keeps cornell.exr.
+std::string defaultOutputFor(const std::string& scene) {
+    if (scene.empty() || scene == "builtin:cornell-box") return "cornell.exr";
+    return scene.substr(std::string("builtin:").size()) + ".exr";
+}
+
+}  // namespace
+
 // The settings that trade speed for accuracy beside the path count: `irad render` takes them,
 // and `irad bench` as the base of its sweeps; parsed alike for both.
 std::map<std::string, Handler> tradeOffOptions(RenderSettings& s) {
@@ -117,10 +164,7 @@ std::map<std::string, Handler> tradeOffOptions(RenderSettings& s) {
         {"--shadow-res", [&s](const std::string& v) { return integerOption("--shadow-res", 4, 16384, [&](long long x) { s.shadowResolution = uint32_t(x); }, v); }},
         {"--batch", [&s](const std::string& v) { return integerOption("--batch", 1, 4096, [&](long long x) { s.vplsPerBatch = uint32_t(x); }, v); }},
         {"--interleave", [&s](const std::string& v) { return integerOption("--interleave", 1, 4, [&](long long x) { s.interleave = uint32_t(x); }, v); }},
-        {"--clamp", [&s](const std::string& v) {
-             if (!parseFloat(v, s.clamp) || s.clamp < 0) return "--clamp expects a number >= 0, got '" + v + "'";
-             return std::string();
-         }},
+        {"--clamp", [&s](const std::string& v) { return clampOption(v, s.clamp); }},
     };
 }
 
@@ -184,6 +228,7 @@ std::string parseRender(const std::vector<std::string>& args, RenderOptions& out
     if (!out.benchCsv.empty() && !out.targetError) return "--bench-csv needs --target-error";
     if (!outputGiven && !out.scene.empty() && out.scene.rfind("builtin:", 0) != 0)
         return "render needs -o OUT.exr when a scene file is given";
+    if (!outputGiven) out.output = defaultOutputFor(out.scene);
     return {};
 }
 
@@ -259,9 +304,7 @@ std::string parseBench(const std::vector<std::string>& args, BenchOptions& out, 
             return true;
         });
     };
-    std::function<bool(const std::string&, float&)> clampItem = [](const std::string& t, float& v) {
-        return parseFloat(t, v) && v >= 0;
-    };
+    std::function<bool(const std::string&, float&)> clampItem = parseClamp;
     std::function<bool(const std::string&, SamplerKind&)> samplerItem = [](const std::string& t, SamplerKind& v) {
         auto k = parseSampler(t);
         if (!k) return false;

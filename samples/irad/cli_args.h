@@ -15,7 +15,7 @@ namespace irad::cli {
 
 struct RenderOptions {
     std::string scene;  // empty: the built-in Cornell box; "builtin:NAME" for other built-ins
-    std::string output = "cornell.exr";
+    std::string output = "cornell.exr";  // without -o: named after the built-in scene (parseRender)
     std::string png;    // empty: none (with no arguments at all: cornell.png)
     float exposure = 0;
     bool validation = false;
@@ -48,6 +48,9 @@ std::string parseRender(const std::vector<std::string>& args, RenderOptions& out
 std::string parseReference(const std::vector<std::string>& args, ReferenceOptions& out, bool& help);
 std::string parseCompare(const std::vector<std::string>& args, CompareOptions& out, bool& help);
 std::string parseBench(const std::vector<std::string>& args, BenchOptions& out, bool& help);
+
+// "see irad render --help" (command "" : "see irad --help"), the line after a usage error.
+std::string seeHelp(const std::string& command);
 
 extern const char* kRenderUsage;
 extern const char* kReferenceUsage;

@@ -12,6 +12,7 @@
 #include "bench.h"
 #include "bench_csv.h"
 #include "cli_args.h"
+#include "output_files.h"
 #include "setting_names.h"
 #include "irad/compare.h"
 #include "irad/image.h"
@@ -33,8 +34,10 @@ int fail(const std::string& message) {
     return 1;
 }
 
-int usageError(const std::string& message, const char* usage) {
-    std::fprintf(stderr, "irad: %s\n%s", message.c_str(), usage);
+// One line saying what is wrong, and where the whole usage is: not the usage itself, which
+// would bury that line.
+int usageError(const std::string& message, const char* command) {
+    std::fprintf(stderr, "irad: %s\n%s\n", message.c_str(), cli::seeHelp(command).c_str());
     return 2;
 }
 
@@ -99,9 +102,18 @@ Status applyTargetError(cli::RenderOptions& opt, const Scene& scene) {
     return {};
 }
 
+// The outputs' usage errors (exit 2) and whether they can be written (exit 1), before any work.
+// Returns the exit code, 0 when all is well.
+int checkOutputs(const std::vector<cli::OutputFile>& outputs, const char* command) {
+    if (std::string e = cli::outputUsageError(outputs); !e.empty()) return usageError(e, command);
+    if (std::string e = cli::outputWriteError(outputs); !e.empty()) return fail(e);
+    return 0;
+}
+
 // --compensate: Kollig & Keller's estimate of what the clamp removed, traced on the CPU against
-// the same VPLs (the walk is deterministic), added to the rendered image.
-Status addClampCompensation(const Scene& scene, const cli::RenderOptions& opt, Image& image) {
+// the same VPLs (the walk is deterministic), added to the rendered image; `seconds` is its time.
+Status addClampCompensation(const Scene& scene, const cli::RenderOptions& opt, Image& image, double& seconds) {
+    auto start = std::chrono::steady_clock::now();
     if (opt.settings.clamp == 0) {
         std::fprintf(stderr, "compensation: --clamp 0 clamps nothing; nothing to add\n");
         return {};
@@ -122,17 +134,21 @@ Status addClampCompensation(const Scene& scene, const cli::RenderOptions& opt, I
                  c.samplesPerPixel, static_cast<unsigned long long>(stats.gatherRays),
                  static_cast<unsigned long long>(stats.gatherHits), static_cast<unsigned long long>(stats.shadowRays),
                  stats.seconds);
+    seconds = secondsSince(start);
     return {};
 }
 
 int runRender(const std::vector<std::string>& args) {
     cli::RenderOptions opt;
     bool help = false;
-    if (std::string e = cli::parseRender(args, opt, help); !e.empty()) return usageError(e, cli::kRenderUsage);
+    if (std::string e = cli::parseRender(args, opt, help); !e.empty()) return usageError(e, "render");
     if (help) {
         std::printf("%s", cli::kRenderUsage);
         return 0;
     }
+    std::vector<cli::OutputFile> outputs{{"-o", opt.output, ".exr"}};
+    if (!opt.png.empty()) outputs.push_back({"--png", opt.png, ".png"});
+    if (int code = checkOutputs(outputs, "render")) return code;
     auto loadStart = std::chrono::steady_clock::now();
     auto scene = loadScene(opt.scene);
     if (!scene) return fail(scene.message());
@@ -150,16 +166,18 @@ int runRender(const std::vector<std::string>& args) {
     bar.finish();
     if (!image) return fail(image.message());
     for (const std::string& line : stats.log.lines) std::fprintf(stderr, "%s\n", cli::inCliTerms(line).c_str());
+    double compensationSeconds = 0;
     if (opt.compensateSpp > 0)
-        if (Status s = addClampCompensation(*scene, opt, *image); !s) return fail(s.message());
+        if (Status s = addClampCompensation(*scene, opt, *image, compensationSeconds); !s) return fail(s.message());
     if (Status s = writeExr(*image, opt.output); !s) return fail(s.message());
     if (!opt.png.empty())
         if (Status s = writePng(*image, opt.png, opt.exposure); !s) return fail(s.message());
+    // The total is the render's and the compensation's: both are the image's cost.
     std::fprintf(stderr,
                  "device: %s\ntime: load %.3f s, walk %.3f s, shadow maps %.3f s, shading %.3f s, "
-                 "resolve+readback %.3f s, render total %.3f s\nVPLs: %llu (%d levels from %llu paths)\n",
+                 "resolve+readback %.3f s, compensation %.3f s, render total %.3f s\nVPLs: %llu (%d levels from %llu paths)\n",
                  (*renderer)->deviceName().c_str(), loadSeconds, stats.walkSeconds, stats.shadowSeconds,
-                 stats.shadingSeconds, stats.resolveSeconds, stats.totalSeconds,
+                 stats.shadingSeconds, stats.resolveSeconds, compensationSeconds, stats.totalSeconds + compensationSeconds,
                  static_cast<unsigned long long>(stats.vplCount), stats.levels,
                  static_cast<unsigned long long>(stats.pathCount));
     std::fprintf(stderr, "wrote %s%s%s\n", opt.output.c_str(), opt.png.empty() ? "" : " and ", opt.png.c_str());
@@ -169,11 +187,12 @@ int runRender(const std::vector<std::string>& args) {
 int runReference(const std::vector<std::string>& args) {
     cli::ReferenceOptions opt;
     bool help = false;
-    if (std::string e = cli::parseReference(args, opt, help); !e.empty()) return usageError(e, cli::kReferenceUsage);
+    if (std::string e = cli::parseReference(args, opt, help); !e.empty()) return usageError(e, "reference");
     if (help) {
         std::printf("%s", cli::kReferenceUsage);
         return 0;
     }
+    if (int code = checkOutputs({{"-o", opt.output, ".exr"}}, "reference")) return code;
     auto scene = loadScene(opt.scene);
     if (!scene) return fail(scene.message());
     if (opt.time)
@@ -196,7 +215,7 @@ int runReference(const std::vector<std::string>& args) {
 int runBench(const std::vector<std::string>& args) {
     cli::BenchOptions opt;
     bool help = false;
-    if (std::string e = cli::parseBench(args, opt, help); !e.empty()) return usageError(e, cli::kBenchUsage);
+    if (std::string e = cli::parseBench(args, opt, help); !e.empty()) return usageError(e, "bench");
     if (help) {
         std::printf("%s", cli::kBenchUsage);
         return 0;
@@ -207,10 +226,19 @@ int runBench(const std::vector<std::string>& args) {
 int runCompare(const std::vector<std::string>& args) {
     cli::CompareOptions opt;
     bool help = false;
-    if (std::string e = cli::parseCompare(args, opt, help); !e.empty()) return usageError(e, cli::kCompareUsage);
+    if (std::string e = cli::parseCompare(args, opt, help); !e.empty()) return usageError(e, "compare");
     if (help) {
         std::printf("%s", cli::kCompareUsage);
         return 0;
+    }
+    if (!opt.errorImage.empty()) {
+        // The error image must not overwrite what it compares (the two inputs may be one file).
+        for (const std::string* input : {&opt.image, &opt.reference})
+            if (cli::resolvedOutput(*input) == cli::resolvedOutput(opt.errorImage))
+                return usageError("--error-image " + opt.errorImage + " is the input " + *input +
+                                      ": it would overwrite it",
+                                  "compare");
+        if (int code = checkOutputs({{"--error-image", opt.errorImage, ".png"}}, "compare")) return code;
     }
     auto image = readExr(opt.image);
     if (!image) return fail(image.message());
@@ -256,5 +284,5 @@ static int runCommandLine(int argc, char** argv) {
     if (command == "compare") return runCompare(args);
     if (command == "bench") return runBench(args);
     if (command == "animate") return irad::cli::runAnimate(args);
-    return usageError("unknown command '" + command + "'", irad::cli::kMainUsage);
+    return usageError("unknown command '" + command + "'", "");
 }
