@@ -179,5 +179,27 @@ TEST(SettingNames, TheLoggedClampIsTheOneInEffect) {
     EXPECT_TRUE(logged);
 }
 
+// A converged reference takes seconds a row: its progress must move within rows.
+TEST(ReferenceProgress, IsReportedWithinARow) {
+    ReferenceSettings s;
+    s.width = 16;
+    s.height = 1;
+    s.samplesPerPixel = 4;
+    s.threads = 1;
+    std::vector<double> fractions;
+    auto image = renderReference(cornellBox(), s, [&](double f) { fractions.push_back(f); });
+    ASSERT_TRUE(image.ok()) << image.message();
+    size_t before = 0;
+    for (size_t i = 0; i < fractions.size(); ++i) {
+        if (fractions[i] < 1.0) ++before;
+        if (i > 0) {
+            EXPECT_GE(fractions[i], fractions[i - 1]);
+        }
+    }
+    EXPECT_GE(before, 15u) << "progress in a one-row image came only at its end";
+    ASSERT_FALSE(fractions.empty());
+    EXPECT_EQ(fractions.back(), 1.0);
+}
+
 }  // namespace
 }  // namespace irad

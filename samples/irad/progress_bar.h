@@ -1,6 +1,6 @@
 // A progress bar on stderr for work longer than a second: silent for the first second, then
 // redrawn at most ten times a second, with an estimate of the time left. When stderr is not a
-// terminal (a log, CI) it prints a plain line every 10 % instead.
+// terminal (a log, CI) it prints a plain line every 10 % instead, with the estimate too.
 #pragma once
 
 #include <chrono>
@@ -23,14 +23,21 @@ public:
             int decile = int(fraction * 10);
             if (decile <= lastDecile_) return;
             lastDecile_ = decile;
-            std::fprintf(stderr, "%s: %d%% (%.1f s)\n", phase, decile * 10, elapsed);
+            if (fraction > 0 && fraction < 1)
+                std::fprintf(stderr, "%s: %d%% (%.1f s, about %.0f s left)\n", phase, decile * 10, elapsed,
+                             secondsLeft(elapsed, fraction));
+            else
+                std::fprintf(stderr, "%s: %d%% (%.1f s)\n", phase, decile * 10, elapsed);
             return;
         }
         int filled = int(fraction * 30 + 0.5);
         std::string bar(size_t(filled), '#');
         bar.resize(30, ' ');
-        double left = fraction > 0.01 ? elapsed * (1.0 - fraction) / fraction : 0.0;
-        std::fprintf(stderr, "\r%-8s [%s] %3d%%  %.1f s left ", phase, bar.c_str(), int(fraction * 100 + 0.5), left);
+        if (fraction > 0)
+            std::fprintf(stderr, "\r%-8s [%s] %3d%%  %.1f s left ", phase, bar.c_str(), int(fraction * 100 + 0.5),
+                         secondsLeft(elapsed, fraction));
+        else
+            std::fprintf(stderr, "\r%-8s [%s] %3d%%  (estimating) ", phase, bar.c_str(), 0);
         drawn_ = true;
     }
     void finish() {
@@ -39,6 +46,9 @@ public:
     }
 
 private:
+    // At the rate so far: the work is assumed even over its fraction.
+    static double secondsLeft(double elapsed, double fraction) { return elapsed * (1.0 - fraction) / fraction; }
+
     std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_{};
     bool drawn_ = false;
     bool terminal_ = isatty(STDERR_FILENO) != 0;

@@ -71,13 +71,18 @@ Result<Image> renderReference(const Scene& scene, const ReferenceSettings& setti
     CameraRays cameraRays(*camera, settings.width, settings.height);
 
     Image image(settings.width, settings.height);
-    std::atomic<uint32_t> nextRow{0}, rowsDone{0};
+    std::atomic<uint32_t> nextRow{0};
+    // Counted per pixel over all threads: a row of a converged reference can take seconds, and
+    // progress counted in rows would sit at 0 % for all that time.
+    std::atomic<uint64_t> pixelsDone{0};
+    const double pixelCount = double(settings.width) * double(settings.height);
     auto renderRows = [&](bool reportsProgress) {
         for (uint32_t y; (y = nextRow.fetch_add(1)) < settings.height;) {
-            for (uint32_t x = 0; x < settings.width; ++x)
+            for (uint32_t x = 0; x < settings.width; ++x) {
                 renderPixel(tracer, cameraRays, settings, x, y, image.pixel(x, y));
-            uint32_t done = rowsDone.fetch_add(1) + 1;
-            if (reportsProgress && progress) progress(double(done) / settings.height);
+                const uint64_t done = pixelsDone.fetch_add(1, std::memory_order_relaxed) + 1;
+                if (reportsProgress && progress) progress(double(done) / pixelCount);
+            }
         }
     };
     unsigned threads = settings.threads ? settings.threads : std::max(1u, std::thread::hardware_concurrency());
