@@ -24,6 +24,11 @@ foreach(src ${IRAD_TEST_SOURCES})
   if(TARGET irad AND name MATCHES "^test_cli")
     add_dependencies(${name} irad)
   endif()
+  # ... and the host sample's command line is tested beside irad's.
+  if(TARGET irad_host_sample AND name STREQUAL "test_cli_host_sample")
+    add_dependencies(${name} irad_host_sample)
+    target_compile_definitions(${name} PRIVATE IRAD_HOST_SAMPLE_PATH="$<TARGET_FILE:irad_host_sample>")
+  endif()
 endforeach()
 
 # Consumer tests: a separate tiny project built against the installed package, the build tree
