@@ -226,8 +226,12 @@ TEST(BrdfModelChoice, AutoFollowsTheMaterials) {
     EXPECT_TRUE(isPurelyDiffuse(scene, scene.materials[0]));
     scene.images.back().rgba = {0, 254, 0, 255};
     EXPECT_FALSE(isPurelyDiffuse(scene, scene.materials[0]));
-    // glTF's default material is a rough white metal.
-    EXPECT_FALSE(isPurelyDiffuse(scene, Material{}));
+    // Material{} is a white diffuse surface; glTF's default material (what loadGltf gives a
+    // primitive without one) is a rough white metal.
+    EXPECT_TRUE(isPurelyDiffuse(scene, Material{}));
+    Material gltfDefault;
+    gltfDefault.metallic = 1.0f;
+    EXPECT_FALSE(isPurelyDiffuse(scene, gltfDefault));
 }
 
 // --- The GLSL BRDF against the C++ one ---------------------------------------------------------
@@ -305,9 +309,10 @@ GpuCpuAgreement compareWithCpu(const Material& material) {
     std::vector<glm::dvec3> expected(size_t(s.width) * s.height, glm::dvec3(0));
     for (uint32_t y = 0; y < s.height; ++y)
         for (uint32_t x = 0; x < s.width; ++x) {
-            glm::vec3 d = rays.direction(x + 0.5 - jx, y + 0.5 - jy);
+            const CameraRay ray = rays.through(x + 0.5 - jx, y + 0.5 - jy);
+            const glm::vec3 d = ray.direction;
             if (!(d.y < 0)) continue;
-            glm::vec3 hit = rays.origin() + d * (-rays.origin().y / d.y);
+            glm::vec3 hit = ray.origin + d * (-ray.origin.y / d.y);
             if (std::abs(hit.x) > 2.0f || std::abs(hit.z) > 2.0f) continue;
             glm::vec3 toLight = lightPos - hit;
             float d2 = glm::dot(toLight, toLight);

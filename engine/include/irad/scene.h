@@ -43,10 +43,13 @@ struct TextureRef {
     bool present() const { return image >= 0; }
 };
 
+// Material{} is a white diffuse surface (metallic 0), so that a scene built in code shows its
+// light without further ado. glTF's default differs (metallicFactor 1: a material must say it is
+// dielectric); loadGltf applies the file format's default to what it reads.
 struct Material {
     Vec3 baseColor{1, 1, 1};
     TextureRef baseColorTexture;
-    float metallic = 1.0f;  // glTF's default: a material must say it is dielectric
+    float metallic = 0.0f;
     float roughness = 1.0f;  // glTF's default; used by the glTF BRDF (RenderSettings::brdf)
     TextureRef metallicRoughnessTexture;  // metallic in the blue channel, roughness in the green
     Vec3 emissive{0, 0, 0};
@@ -61,7 +64,7 @@ struct Primitive {
     std::vector<Vec3> normals;  // empty: computed from the faces
     std::vector<Vec2> uvs;      // TEXCOORD_0, may be empty
     std::vector<uint32_t> indices;  // triangle list, three per face
-    int material = -1;  // -1: glTF's default material
+    int material = -1;  // -1: Material{} (loadGltf gives glTF's default material an index of its own)
 };
 
 struct Mesh {
@@ -89,9 +92,18 @@ struct Light {
     std::string name;
 };
 
+enum class Projection { Perspective, Orthographic };
+
+// Either kind sees what lies in front of its plane; glTF's znear and zfar are not used (the
+// perspective projection is infinite, the orthographic depth range covers the scene).
 struct Camera {
     Mat4 cameraToWorld;  // looks down -Z, +Y up (glTF)
-    float yfov = 0.78539816f;  // radians
+    Projection projection = Projection::Perspective;
+    float yfov = 0.78539816f;  // perspective: vertical field of view, radians
+    // Orthographic (glTF's ymag, xmag): half the view's height and width in scene units. The
+    // image's aspect sets the width, as it does for a perspective camera, so xmag only names
+    // the file's intent (the log reports it when it differs from ymag).
+    float ymag = 1.0f, xmag = 1.0f;
     std::string name;
 };
 

@@ -55,7 +55,7 @@ public:
             const glm::vec2 jitter = jitterOfPass_[pass];
             // jitteredClipFromWorld shifts the image by +jitter pixels: the pixel centre then
             // shows the scene point at centre - jitter.
-            Sample x = sampleAt(camera_.direction(px + 0.5 - jitter.x, py + 0.5 - jitter.y));
+            Sample x = sampleAt(camera_.through(px + 0.5 - jitter.x, py + 0.5 - jitter.y));
             if (!x.covered) continue;
             ++covered;
             emission += x.emission;
@@ -70,9 +70,10 @@ public:
     }
 
 private:
-    Sample sampleAt(glm::vec3 direction) const {
+    Sample sampleAt(const CameraRay& ray) const {
         Sample out;
-        RayHit hit = rays_.intersect(camera_.origin(), direction);
+        const glm::vec3 direction = ray.direction;
+        RayHit hit = rays_.intersect(ray.origin, direction);
         if (!hit.hit) return out;
         const SceneGeometry& g = *s_.geometry;
         SurfacePoint sp = g.surfacePoint(hit.instance, hit.primitive, hit.triangle, hit.u, hit.v);

@@ -9,18 +9,19 @@
 //
 // Read: TRIANGLES, TRIANGLE_STRIP and TRIANGLE_FAN primitives (the last two as lists); POSITION
 // and NORMAL as float VEC3, TEXCOORD_0 as float or normalized unsigned VEC2; sparse accessors;
-// node matrices and TRS; perspective cameras; KHR_lights_punctual and
+// node matrices and TRS; perspective and orthographic cameras; KHR_lights_punctual and
 // KHR_materials_emissive_strength; animations of node translation, rotation and scale with
 // STEP, LINEAR and CUBICSPLINE samplers, into Scene::nodes and Scene::animations (the scene
 // itself is the rest pose; irad/animation.h poses it). Left out, on purpose: POINTS and LINES
 // primitives and primitives without POSITION (glTF says such primitives are not rendered),
-// orthographic cameras, skins, morph targets and their "weights" channels, textures read
+// skins, morph targets and their "weights" channels, textures read
 // through a TEXCOORD other than 0 and textures without a core image source (the material is
 // then read without that texture). A file that *requires* any other extension is refused.
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <exception>
 #include <filesystem>
@@ -71,6 +72,13 @@ std::string describeMesh(int index, const std::string& name) {
 std::string describe(const char* kind, int index, const std::string& name) {
     std::string text = std::string(kind) + " " + std::to_string(index);
     return name.empty() ? text : text + " ('" + name + "')";
+}
+
+// A number from the file as a person would write it: 0.5, 1e+30, nan.
+std::string formatNumber(double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", v);
+    return text;
 }
 
 template <class T>
@@ -360,6 +368,7 @@ private:
     Result<TextureRef> convertTextureRef(const tinygltf::TextureInfo& info, const std::string& who);
     Result<float> emissiveStrength(const tinygltf::Material& material, const std::string& who) const;
     Result<Material> convertMaterial(int materialIndex);
+    void giveDefaultMaterialAnIndex();
     Result<TextureImage> convertImage(int imageIndex) const;
     Result<tinygltf::Image> decodeImageInBufferView(int imageIndex) const;
     std::string whyImageIsMissing(const tinygltf::Image& image) const;
@@ -371,6 +380,7 @@ private:
     Status placeNodeContents(int nodeIndex, const glm::dmat4& world);
     Result<int> punctualLightIndex(int nodeIndex) const;
     Result<Light> convertLight(int lightIndex, int nodeIndex, const glm::dmat4& world) const;
+    Result<Camera> convertCamera(int cameraIndex, int nodeIndex, const glm::dmat4& world) const;
 
     // Animations (after the nodes: they need what each node places).
     Result<std::vector<float>> readAnimationFloats(int index, const std::string& role, int type,
@@ -693,6 +703,26 @@ Result<Material> GltfConverter::convertMaterial(int materialIndex) {
     return out;
 }
 
+// A glTF primitive without a material uses the format's default material, which is fully
+// metallic (metallicFactor 1). Primitive::material = -1 means Material{}, which is diffuse, so
+// such primitives get an explicit material with glTF's defaults, after the file's own.
+void GltfConverter::giveDefaultMaterialAnIndex() {
+    const int index = int(scene_.materials.size());
+    bool used = false;
+    for (Mesh& mesh : scene_.meshes)
+        for (Primitive& p : mesh.primitives)
+            if (p.material < 0) {
+                p.material = index;
+                used = true;
+            }
+    if (!used) return;
+    Material gltfDefault;
+    gltfDefault.metallic = 1.0f;
+    gltfDefault.roughness = 1.0f;
+    gltfDefault.name = "glTF default material";
+    scene_.materials.push_back(gltfDefault);
+}
+
 // tinygltf keeps going when an image file cannot be read, with a warning naming the file.
 std::string GltfConverter::whyImageIsMissing(const tinygltf::Image& image) const {
     size_t begin = 0;
@@ -861,6 +891,34 @@ Result<Light> GltfConverter::convertLight(int lightIndex, int nodeIndex, const g
     return out;
 }
 
+// A perspective camera's yfov is validateScene's to check (it applies to scenes built in code
+// too); an orthographic camera's magnifications are checked here, where the file can be named.
+Result<Camera> GltfConverter::convertCamera(int cameraIndex, int nodeIndex, const glm::dmat4& world) const {
+    const tinygltf::Camera& camera = model_.cameras[size_t(cameraIndex)];
+    const tinygltf::Node& node = model_.nodes[size_t(nodeIndex)];
+    const std::string who = describe("camera", cameraIndex, camera.name);
+    auto frame = orthonormalFrame(world);
+    if (!frame) return fail(describe("node", nodeIndex, node.name) + " carries " + who + " with a degenerate transform");
+    Camera out;
+    out.cameraToWorld = toMat4(*frame);
+    out.name = camera.name.empty() ? node.name : camera.name;
+    if (camera.type == "perspective") {
+        out.yfov = float(camera.perspective.yfov);
+        return out;
+    }
+    if (camera.type != "orthographic")
+        return fail(who + " has type '" + camera.type + "'; expected perspective or orthographic");
+    const double xmag = camera.orthographic.xmag, ymag = camera.orthographic.ymag;
+    // glTF: must not be zero, should not be negative. A negative one would mirror the image.
+    if (!(ymag > 0 && std::isfinite(ymag)) || !(xmag > 0 && std::isfinite(xmag)))
+        return fail(who + " is orthographic with xmag " + formatNumber(xmag) + ", ymag " + formatNumber(ymag) +
+                    "; irad needs both finite and > 0");
+    out.projection = Projection::Orthographic;
+    out.xmag = float(xmag);
+    out.ymag = float(ymag);
+    return out;
+}
+
 // What one node places in the world: a mesh instance, a camera, a light.
 Status GltfConverter::placeNodeContents(int nodeIndex, const glm::dmat4& world) {
     const tinygltf::Node& node = model_.nodes[size_t(nodeIndex)];
@@ -876,17 +934,9 @@ Status GltfConverter::placeNodeContents(int nodeIndex, const glm::dmat4& world) 
         if (!inRange(node.camera, model_.cameras))
             return fail(who + " uses camera " + std::to_string(node.camera) + ", which does not exist (cameras: " +
                         std::to_string(model_.cameras.size()) + ")");
-        const tinygltf::Camera& camera = model_.cameras[size_t(node.camera)];
-        // Orthographic cameras are skipped: the renderer has only perspective projection.
-        if (camera.type == "perspective") {
-            auto frame = orthonormalFrame(world);
-            if (!frame) return fail(who + " carries a camera with a degenerate transform");
-            Camera out;
-            out.cameraToWorld = toMat4(*frame);
-            out.yfov = float(camera.perspective.yfov);
-            out.name = camera.name.empty() ? node.name : camera.name;
-            camerasByNode_.push_back({nodeIndex, std::move(out)});
-        }
+        auto camera = convertCamera(node.camera, nodeIndex, world);
+        if (!camera) return camera.status();
+        camerasByNode_.push_back({nodeIndex, std::move(*camera)});
     }
     auto lightIndex = punctualLightIndex(nodeIndex);
     if (!lightIndex) return lightIndex.status();
@@ -1111,6 +1161,7 @@ Result<Scene> GltfConverter::convert() {
         if (!material) return material.status();
         scene_.materials.push_back(std::move(*material));
     }
+    giveDefaultMaterialAnIndex();
     for (size_t i = 0; i < model_.images.size(); ++i) {
         auto image = convertImage(int(i));
         if (!image) return image.status();
