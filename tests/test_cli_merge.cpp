@@ -198,7 +198,9 @@ TEST(CliMerge, APartIsWrittenWholeOrNotAtAll) {
     ASSERT_EQ(mkdir(target.c_str(), 0755), 0);  // something in the way that cannot be replaced
     CommandResult r = runIrad("render " + kArgs + " --shard 0/2 -o " + target);
     EXPECT_EQ(r.exitCode, 1) << r.output;
-    EXPECT_EQ(lastLine(r.output).rfind("irad: " + target + ": cannot replace file", 0), 0u) << r.output;
+    // Refused before any work, since outputs are checked first.
+    EXPECT_EQ(lastLine(r.output).rfind("irad: " + target + ": cannot be written: it is a directory", 0), 0u)
+        << r.output;
     EXPECT_EQ(filesIn(dir), std::set<std::string>{"part_0.exr"});  // the directory alone, no temporary
     ASSERT_EQ(rmdir(target.c_str()), 0);
     // Re-run: the part appears, and a second run over it replaces it.

@@ -147,7 +147,7 @@ for k in 0 1 3; do
     [ -f "$parts/part_$k.exr" ] || fail "shard $k wrote no part"
 done
 [ "$(job_state "${array}_2")" = FAILED ] || fail "shard 2: $(job_state "${array}_2"), not FAILED"
-grep -q "cannot replace file" "$parts/logs/shard_2.log" || fail "shard 2's log does not say why it failed"
+grep -q "cannot be written: it is a directory" "$parts/logs/shard_2.log" || fail "shard 2's log does not say why it failed"
 [ "$(job_state "$merge")" = CANCELLED ] || fail "the merge job: $(job_state "$merge"), not CANCELLED"
 [ ! -e "$parts/merged.exr" ] || fail "a merged image exists although a shard failed"
 ls "$parts" | grep -q tmp- && fail "a temporary file was left behind"
