@@ -17,6 +17,17 @@ struct GpuVpl {
     uvec4 info;      // kind, shadow slot, double-sided, unused
 };
 
+// The frame a VPL's shadow map is rendered and looked up in: an orthonormal basis t, b around
+// the unit axis n (Duff et al. 2017, "Building an Orthonormal Basis, Revisited"). vpl_setup.comp
+// stores it and shade.frag rebuilds it from the stored axis, with these same operations.
+void shadowBasis(vec3 n, out vec3 t, out vec3 b) {
+    float s = n.z >= 0.0 ? 1.0 : -1.0;
+    float a = -1.0 / (s + n.z);
+    float c = n.x * n.y * a;
+    t = vec3(1.0 + s * n.x * n.x * a, s * c, -s * n.x);
+    b = vec3(c, s + n.y * n.y * a, -n.y);
+}
+
 struct CameraData {
     mat4 clipFromWorld;  // with this pass's sub-pixel jitter
     vec4 position;

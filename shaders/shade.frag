@@ -9,6 +9,8 @@ layout(constant_id = 2) const bool kHasDirectional = false;
 // The receivers' BRDF: false, SPEC §1's Lambertian rho/pi; true, glTF's metallic-roughness BRDF
 // (render/brdf.h), which reads the G-buffer's fifth target and the camera position.
 layout(constant_id = 3) const bool kSpecular = false;
+// Records in a pass's window of the VPL buffer (the size of the uniform block below).
+layout(constant_id = 4) const uint kPassStride = 1u;
 
 layout(set = 0, binding = 0) uniform sampler2D gPosition;
 layout(set = 0, binding = 1) uniform sampler2D gNormal;
@@ -16,12 +18,15 @@ layout(set = 0, binding = 2) uniform sampler2D gAlbedo;
 layout(set = 0, binding = 3) uniform sampler2D gEmission;
 layout(set = 0, binding = 4) uniform samplerCubeArray shadowCubes;
 layout(set = 0, binding = 5) uniform sampler2DArray shadowLayers;
-layout(std430, set = 0, binding = 6) readonly buffer Vpls { GpuVpl vpls[]; };
+// The pass's VPLs. A uniform block, not a storage buffer: lavapipe turns each component of a
+// storage-buffer load in a fragment shader into a branchy loop over the eight lanes, and each
+// uniform-block component into eight scalar loads (docs/performance-shading.md).
+layout(std140, set = 0, binding = 6) uniform Vpls { GpuVpl vpls[kPassStride]; };
 layout(set = 0, binding = 7) uniform sampler2D gSpecular;  // f0, alpha (the albedo target when !kSpecular)
 layout(std430, set = 0, binding = 8) readonly buffer Cameras { CameraData cameras[]; };
 
 layout(push_constant) uniform Push {
-    uint vplBase;
+    vec4 sceneCenter;
     uint vplCount;
     float emissionWeight;  // 1 / passes: the directly seen emission is averaged over the jitter
     float texelAngle;      // 2 / shadow resolution: a cube texel's footprint at unit distance
@@ -29,7 +34,6 @@ layout(push_constant) uniform Push {
     float maxGeometryTerm; // the clamp on cos cos / d^2; 0: no clamp
     float mapRadius;       // half-width of a directional light's orthographic map
     float minDistance2;    // the distance clamp: d^2 >= this in G; 0: off
-    vec4 sceneCenter;
     float nearPlane;       // the cube maps' near plane
     uint interleave;       // T: interleaved sampling over T x T pixel tiles; 1: off
     uint classOffset;      // rotates which pixels shade which of the pass's VPLs, pass by pass
@@ -155,6 +159,26 @@ uint firstVplOfPixel(ivec2 pixel, uint classes) {
     return (c + classes - pc.classOffset % classes) % classes;
 }
 
+// The pass's VPL k as vplIrradiance and the visibility tests read it. Only what the record alone
+// knows comes from the buffer (each component read is eight loads): the shadow-map frame is
+// rebuilt from the axis as vpl_setup.comp built it, the shadow slot is k itself, and the kind,
+// the flags and the spot cone are read only when the scene has lights that need them.
+GpuVpl vplAt(uint k) {
+    const bool onlySurface = kHasSurface && !kHasPunctual && !kHasDirectional;
+    const bool onlyDirectional = kHasDirectional && !kHasSurface && !kHasPunctual;
+    GpuVpl v;
+    v.position = vec4(vpls[k].position.xyz, 0.0);
+    v.axis = vec4(vpls[k].axis.xyz, 0.0);
+    vec3 t, b;
+    shadowBasis(v.axis.xyz, t, b);
+    v.tangent = vec4(t, kHasPunctual ? vpls[k].tangent.w : 0.0);
+    v.bitangent = vec4(b, kHasPunctual ? vpls[k].bitangent.w : 0.0);
+    v.power = vec4(vpls[k].power.rgb, 0.0);
+    uint kind = onlySurface ? kSurface : onlyDirectional ? kDirectional : vpls[k].info.x;
+    v.info = uvec4(kind, k, kHasSurface ? vpls[k].info.z : 0u, 0u);
+    return v;
+}
+
 void main() {
     ivec2 pixel = ivec2(gl_FragCoord.xy);
     const uint classes = pc.interleave * pc.interleave;
@@ -176,13 +200,13 @@ void main() {
         vec3 v = normalize(cameras[0].position.xyz - x);
         for (uint k = first; k < pc.vplCount; k += classes) {
             vec3 l;
-            vec3 e = vplIrradiance(vpls[pc.vplBase + k], x, n, l);
+            vec3 e = vplIrradiance(vplAt(k), x, n, l);
             sum += gltfBrdf(rho, specular.rgb, specular.a, ns, v, l) * e;
         }
         writeOutputs(weight * sum, le);
         return;
     }
     vec3 l;
-    for (uint k = first; k < pc.vplCount; k += classes) sum += vplIrradiance(vpls[pc.vplBase + k], x, n, l);
+    for (uint k = first; k < pc.vplCount; k += classes) sum += vplIrradiance(vplAt(k), x, n, l);
     writeOutputs(weight * (rho / kPi * sum), le);
 }

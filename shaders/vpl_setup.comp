@@ -3,8 +3,7 @@
 #include "common.glsl"
 
 // Per-light bookkeeping on the GPU: from the walk's compact VPL records, the frame each
-// shadow map is rendered and looked up in (an orthonormal basis around its axis, Duff et al.
-// 2017), and the record layout the shadow and shading passes read, pass by pass.
+// shadow map is rendered and looked up in (shadowBasis, common.glsl), and the record layout the shadow and shading passes read, pass by pass.
 layout(local_size_x = 64) in;
 
 struct VplInput {
@@ -34,11 +33,8 @@ void main() {
     if (v.position.w < 0.0) return;
     uint kind = uint(v.position.w);
     vec3 n = kind == kPoint ? vec3(0.0, 0.0, 1.0) : normalize(v.axis.xyz);
-    float s = n.z >= 0.0 ? 1.0 : -1.0;
-    float a = -1.0 / (s + n.z);
-    float b = n.x * n.y * a;
-    vec3 t = vec3(1.0 + s * n.x * n.x * a, s * b, -s * n.x);
-    vec3 bt = vec3(b, s + n.y * n.y * a, -n.y);
+    vec3 t, bt;
+    shadowBasis(n, t, bt);
     uint slot = (pc.firstRecord + l) % pc.passStride;
     GpuVpl g;
     g.position = vec4(v.position.xyz, 0.0);

@@ -74,27 +74,39 @@ LightKinds lightKindsOf(const std::vector<Vpl>& vpls) {
 // 4096 keeps the error under the 1e-4 issue 4 asks for; the batch grows past --batch to get there.
 constexpr uint64_t kMaxPassesForAccuracy = 4096;
 
+// The dynamic-offset alignment of a pass's window of VPL records, which the shadow pass reads as
+// a storage buffer and the shading pass as a uniform block.
+VkDeviceSize recordWindowAlignment(const VulkanContext& ctx) {
+    const VkPhysicalDeviceLimits& limits = ctx.properties().limits;
+    return std::max<VkDeviceSize>({1, limits.minStorageBufferOffsetAlignment, limits.minUniformBufferOffsetAlignment});
+}
+
+// Records from one pass's start to the next: at least the batch, rounded so that the byte
+// offset of every pass meets the alignment.
+uint32_t passStrideFor(uint32_t batch, const VulkanContext& ctx) {
+    const VkDeviceSize align = recordWindowAlignment(ctx);
+    uint32_t stride = batch;
+    while ((VkDeviceSize(stride) * sizeof(GpuVpl)) % align) ++stride;
+    return stride;
+}
+
 // Shadow maps held at once: as many VPLs per pass as asked (more, when that would take more than
-// kMaxPassesForAccuracy passes), within the device's layer limit and 512 MiB of depth; fewer when
-// there are few VPLs, so that there are at least kMinPasses passes.
+// kMaxPassesForAccuracy passes), within the device's layer limit, 512 MiB of depth and the
+// uniform block the shading pass reads a pass's records from; fewer when there are few VPLs,
+// so that there are at least kMinPasses passes.
 uint32_t batchSizeFor(const RenderSettings& s, const VulkanContext& ctx, size_t vplCount) {
     uint64_t byMemory = std::max<uint64_t>(1, (512ull << 20) / shadowSlotBytes(s.shadowResolution));
     // A batch's cube array, and a framebuffer over as many of its cubes as one render pass holds.
     const VkPhysicalDeviceLimits& limits = ctx.properties().limits;
     uint64_t byLayers = std::max<uint32_t>(1, std::min(limits.maxImageArrayLayers, limits.maxFramebufferLayers) / 6);
+    uint64_t byUniforms = std::max<uint64_t>(1, limits.maxUniformBufferRange / sizeof(GpuVpl));
+    while (byUniforms > 1 &&
+           VkDeviceSize(passStrideFor(uint32_t(byUniforms), ctx)) * sizeof(GpuVpl) > limits.maxUniformBufferRange)
+        --byUniforms;
     uint64_t byPasses = std::max<uint64_t>(1, (vplCount + kMinPasses - 1) / kMinPasses);
     uint64_t byAccuracy = (vplCount + kMaxPassesForAccuracy - 1) / kMaxPassesForAccuracy;
     uint64_t wanted = std::max<uint64_t>(s.vplsPerBatch, byAccuracy);
-    return uint32_t(std::min({wanted, byMemory, byLayers, byPasses}));
-}
-
-// Records from one pass's start to the next: at least the batch, rounded so that the byte
-// offset of every pass meets the device's dynamic storage-buffer offset alignment.
-uint32_t passStrideFor(uint32_t batch, const VulkanContext& ctx) {
-    VkDeviceSize align = std::max<VkDeviceSize>(1, ctx.properties().limits.minStorageBufferOffsetAlignment);
-    uint32_t stride = batch;
-    while ((VkDeviceSize(stride) * sizeof(GpuVpl)) % align) ++stride;
-    return stride;
+    return uint32_t(std::min({wanted, byMemory, byLayers, byUniforms, byPasses}));
 }
 
 void describeWalk(const SceneGeometry& geometry, const LightSampler& lights, const WalkResult& walk,

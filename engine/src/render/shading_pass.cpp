@@ -49,7 +49,7 @@ Result<std::unique_ptr<ShadingPass>> ShadingPass::create(const VulkanContext& ct
     std::vector<BindingDesc> bindings;
     for (uint32_t b = 0; b < 6; ++b)
         bindings.push_back({b, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT});
-    bindings.push_back({6, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC, VK_SHADER_STAGE_FRAGMENT_BIT});
+    bindings.push_back({6, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, VK_SHADER_STAGE_FRAGMENT_BIT});
     // The glTF BRDF's inputs; bound (to stand-ins) in the diffuse variant too, which never reads them.
     bindings.push_back({7, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT});
     bindings.push_back({8, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT});
@@ -65,9 +65,11 @@ Result<std::unique_ptr<ShadingPass>> ShadingPass::create(const VulkanContext& ct
     if (!vs) return vs.status();
     if (!fs) return fs.status();
     const bool specular = gbuffer.specular();
-    VkBool32 constants[4] = {kinds.surface, kinds.punctual, kinds.directional, specular};
-    VkSpecializationMapEntry entries[4] = {{0, 0, 4}, {1, 4, 4}, {2, 8, 4}, {3, 12, 4}};
-    VkSpecializationInfo specialization{4, entries, sizeof(constants), constants};
+    // The last constant sizes the uniform block of the pass's VPL records.
+    uint32_t constants[5] = {kinds.surface, kinds.punctual, kinds.directional, specular,
+                             uint32_t(passBytes / sizeof(GpuVpl))};
+    VkSpecializationMapEntry entries[5] = {{0, 0, 4}, {1, 4, 4}, {2, 8, 4}, {3, 12, 4}, {4, 16, 4}};
+    VkSpecializationInfo specialization{5, entries, sizeof(constants), constants};
     GraphicsPipelineDesc pd;
     pd.vertex = vs->get();
     pd.fragment = fs->get();
@@ -82,7 +84,7 @@ Result<std::unique_ptr<ShadingPass>> ShadingPass::create(const VulkanContext& ct
 
     auto set = createDescriptorSet(ctx, pass->setLayout_.get(),
                                    {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 7},
-                                    {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC, 1},
+                                    {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, 1},
                                     {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1}});
     if (!set) return set.status();
     pass->set_ = std::move(*set);
@@ -95,7 +97,7 @@ Result<std::unique_ptr<ShadingPass>> ShadingPass::create(const VulkanContext& ct
     VkDescriptorImageInfo specularImage{sampler, gbuffer.target(specular ? 4 : 2), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     VkDescriptorBufferInfo cameraBuffer{cameras, 0, camerasSize};
     writeImageDescriptors(ctx, ds, 0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, images, 6);
-    writeBufferDescriptors(ctx, ds, 6, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC, &buffer, 1);
+    writeBufferDescriptors(ctx, ds, 6, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, &buffer, 1);
     writeImageDescriptors(ctx, ds, 7, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &specularImage, 1);
     writeBufferDescriptors(ctx, ds, 8, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &cameraBuffer, 1);
     return pass;

@@ -18,8 +18,9 @@ struct LightKinds {
     bool surface = false, punctual = false, directional = false;
 };
 
+// shade.frag's push constants, in the same order (the vec4 first, where std430 puts it).
 struct ShadingPush {
-    uint32_t vplBase = 0;
+    glm::vec4 sceneCenter{0};
     uint32_t vplCount = 0;
     float emissionWeight = 0;
     float texelAngle = 0;
@@ -27,11 +28,11 @@ struct ShadingPush {
     float maxGeometryTerm = 0;  // ClampKind::GeometryTerm: G <= this; 0: off
     float mapRadius = 1;
     float minDistance2 = 0;     // ClampKind::Distance: G = cos cos / max(d^2, this); 0: off
-    glm::vec4 sceneCenter{0};
     float nearPlane = 0;        // the cube maps store near / (major-axis distance)
     uint32_t interleave = 1;    // interleaved sampling over T x T tiles (shade.frag); 1: off
     uint32_t classOffset = 0;   // the pass's rotation of VPLs over the tile's pixel classes
 };
+static_assert(sizeof(ShadingPush) == 56, "ShadingPush must match shade.frag's push constants");
 
 class ShadingPass {
 public:
@@ -44,7 +45,8 @@ public:
 
     // Clears the accumulation image (leaves it in GENERAL layout, ready to blend into).
     void recordClear(VkCommandBuffer cmd) const;
-    // Shades with the VPLs at byte `vplOffset` of the VPL buffer (push.vplCount of them).
+    // Shades with the VPLs at byte `vplOffset` of the VPL buffer (push.vplCount of them), read as
+    // a uniform block of passBytes (at most the device's maxUniformBufferRange).
     void record(VkCommandBuffer cmd, const ShadingPush& push, uint32_t vplOffset) const;
 
     const GpuImage& accumulation() const { return accumulation_; }

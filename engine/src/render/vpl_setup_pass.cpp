@@ -45,7 +45,7 @@ Result<std::unique_ptr<VplSetupPass>> VplSetupPass::create(const VulkanContext& 
     for (size_t i = 0; i < vpls.size(); ++i)
         in[uint64_t(i % passes) * passStride + i / passes] = toGpuInput(vpls[i]);
     auto recordBuffer = GpuBuffer::create(ctx, std::max<uint64_t>(1, records) * sizeof(GpuVpl),
-                                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, false);
+                                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, false);
     if (!recordBuffer) return recordBuffer.status();
     pass->records_ = std::move(*recordBuffer);
 
