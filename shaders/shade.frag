@@ -11,6 +11,9 @@ layout(constant_id = 2) const bool kHasDirectional = false;
 layout(constant_id = 3) const bool kSpecular = false;
 // Records in a pass's window of the VPL buffer (the size of the uniform block below).
 layout(constant_id = 4) const uint kPassStride = 1u;
+// T: interleaved sampling over T x T pixel tiles; 1: off. A constant, so that the pixel's class
+// costs no integer division per lane.
+layout(constant_id = 5) const uint kInterleave = 1u;
 
 layout(set = 0, binding = 0) uniform sampler2D gPosition;
 layout(set = 0, binding = 1) uniform sampler2D gNormal;
@@ -35,7 +38,6 @@ layout(push_constant) uniform Push {
     float mapRadius;       // half-width of a directional light's orthographic map
     float minDistance2;    // the distance clamp: d^2 >= this in G; 0: off
     float nearPlane;       // the cube maps' near plane
-    uint interleave;       // T: interleaved sampling over T x T pixel tiles; 1: off
     uint classOffset;      // rotates which pixels shade which of the pass's VPLs, pass by pass
 } pc;
 
@@ -46,7 +48,7 @@ layout(location = 1) out vec4 outEmission;
 
 void writeOutputs(vec3 vplLight, vec3 le) {
     vec4 emission = vec4(pc.emissionWeight * le, pc.emissionWeight);
-    bool separate = pc.interleave > 1u;
+    bool separate = kInterleave > 1u;
     outColor = vec4(vplLight, 0.0) + (separate ? vec4(0.0) : emission);
     outEmission = separate ? emission : vec4(0.0);
 }
@@ -155,7 +157,7 @@ vec3 gltfBrdf(vec3 cdiff, vec3 f0, float alpha, vec3 n, vec3 v, vec3 l) {
 // resolve's filter (resolve.comp) gives each pixel the other classes back from its neighbours.
 // T = 1: every pixel, every VPL, weight 1.
 uint firstVplOfPixel(ivec2 pixel, uint classes) {
-    uint c = uint(pixel.x) % pc.interleave + pc.interleave * (uint(pixel.y) % pc.interleave);
+    uint c = uint(pixel.x) % kInterleave + kInterleave * (uint(pixel.y) % kInterleave);
     return (c + classes - pc.classOffset % classes) % classes;
 }
 
@@ -181,7 +183,7 @@ GpuVpl vplAt(uint k) {
 
 void main() {
     ivec2 pixel = ivec2(gl_FragCoord.xy);
-    const uint classes = pc.interleave * pc.interleave;
+    const uint classes = kInterleave * kInterleave;
     const uint first = firstVplOfPixel(pixel, classes);
     const float weight = float(classes);
     vec4 position = texelFetch(gPosition, pixel, 0);

@@ -261,7 +261,8 @@ Status RenderSession::Impl::createPasses(const std::vector<Vpl>& vpls) {
     if (!gp) return gp.status();
     gbuffer = std::move(*gp);
     auto sh = ShadingPass::create(*ctx, settings.width, settings.height, *gbuffer, *shadow, vplSetup->records(),
-                                  passBytes, kinds, cameraBuffer.handle(), cameraBuffer.size());
+                                  passBytes, kinds, cameraBuffer.handle(), cameraBuffer.size(),
+                                  settings.interleave);
     if (!sh) return sh.status();
     shading = std::move(*sh);
     auto rs = ResolvePass::create(*ctx, shading->accumulation(), shading->emission(), *gbuffer, settings.interleave);
@@ -288,7 +289,6 @@ Status RenderSession::Impl::createPasses(const std::vector<Vpl>& vpls) {
     push.minDistance2 = distanceClamp ? std::pow(settings.clamp * geometry->radius(), 2.0f) : 0.0f;
     push.mapRadius = geometry->radius();
     push.sceneCenter = glm::vec4(geometry->center(), 0);
-    push.interleave = settings.interleave;
 
     int faces = 0;
     for (const Vpl& v : vpls) faces += shadowFacesOf(v);

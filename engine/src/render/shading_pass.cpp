@@ -8,7 +8,8 @@ namespace irad {
 Result<std::unique_ptr<ShadingPass>> ShadingPass::create(const VulkanContext& ctx, uint32_t width, uint32_t height,
                                                          const GBufferPass& gbuffer, const ShadowPass& shadows,
                                                          VkBuffer vpls, VkDeviceSize passBytes, LightKinds kinds,
-                                                         VkBuffer cameras, VkDeviceSize camerasSize) {
+                                                         VkBuffer cameras, VkDeviceSize camerasSize,
+                                                         uint32_t interleave) {
     std::unique_ptr<ShadingPass> pass(new ShadingPass());
     pass->width_ = width;
     pass->height_ = height;
@@ -65,11 +66,11 @@ Result<std::unique_ptr<ShadingPass>> ShadingPass::create(const VulkanContext& ct
     if (!vs) return vs.status();
     if (!fs) return fs.status();
     const bool specular = gbuffer.specular();
-    // The last constant sizes the uniform block of the pass's VPL records.
-    uint32_t constants[5] = {kinds.surface, kinds.punctual, kinds.directional, specular,
-                             uint32_t(passBytes / sizeof(GpuVpl))};
-    VkSpecializationMapEntry entries[5] = {{0, 0, 4}, {1, 4, 4}, {2, 8, 4}, {3, 12, 4}, {4, 16, 4}};
-    VkSpecializationInfo specialization{5, entries, sizeof(constants), constants};
+    // Then the size of the uniform block of the pass's VPL records, and the interleave tile side.
+    uint32_t constants[6] = {kinds.surface, kinds.punctual, kinds.directional, specular,
+                             uint32_t(passBytes / sizeof(GpuVpl)), interleave};
+    VkSpecializationMapEntry entries[6] = {{0, 0, 4}, {1, 4, 4}, {2, 8, 4}, {3, 12, 4}, {4, 16, 4}, {5, 20, 4}};
+    VkSpecializationInfo specialization{6, entries, sizeof(constants), constants};
     GraphicsPipelineDesc pd;
     pd.vertex = vs->get();
     pd.fragment = fs->get();

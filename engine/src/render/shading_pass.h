@@ -29,17 +29,16 @@ struct ShadingPush {
     float mapRadius = 1;
     float minDistance2 = 0;     // ClampKind::Distance: G = cos cos / max(d^2, this); 0: off
     float nearPlane = 0;        // the cube maps store near / (major-axis distance)
-    uint32_t interleave = 1;    // interleaved sampling over T x T tiles (shade.frag); 1: off
     uint32_t classOffset = 0;   // the pass's rotation of VPLs over the tile's pixel classes
 };
-static_assert(sizeof(ShadingPush) == 56, "ShadingPush must match shade.frag's push constants");
+static_assert(sizeof(ShadingPush) == 52, "ShadingPush must match shade.frag's push constants");
 
 class ShadingPass {
 public:
     static Result<std::unique_ptr<ShadingPass>> create(const VulkanContext& ctx, uint32_t width, uint32_t height,
                                                        const GBufferPass& gbuffer, const ShadowPass& shadows,
                                                        VkBuffer vpls, VkDeviceSize passBytes, LightKinds kinds,
-                                                       VkBuffer cameras, VkDeviceSize camerasSize);
+                                                       VkBuffer cameras, VkDeviceSize camerasSize, uint32_t interleave);
     ShadingPass(const ShadingPass&) = delete;
     ShadingPass& operator=(const ShadingPass&) = delete;
 
