@@ -14,14 +14,14 @@ set(_bench_shader_dir ${CMAKE_CURRENT_BINARY_DIR}/include/bench_shaders)
 file(MAKE_DIRECTORY ${_bench_shader_dir})
 set(_bench_shader_headers)
 foreach(src floor_shadow.vert floor_shadow_linear.frag floor_gbuffer.vert floor_gbuffer.frag
-            floor_fullscreen.vert floor_shade.frag)
+            floor_fullscreen.vert floor_shade.frag floor_shade.comp)
   string(REPLACE "." "_" var ${src})
   set(header ${_bench_shader_dir}/${src}.spv.h)
   add_custom_command(
     OUTPUT ${header}
-    COMMAND ${IRAD_GLSLANG_VALIDATOR} --quiet --target-env vulkan1.2 -V --vn ${var} -o ${header}
-            ${CMAKE_CURRENT_SOURCE_DIR}/shaders/${src}
-    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shaders/${src}
+    COMMAND ${IRAD_GLSLANG_VALIDATOR} --quiet --target-env vulkan1.2 -V -I${CMAKE_CURRENT_SOURCE_DIR}/shaders
+            --vn ${var} -o ${header} ${CMAKE_CURRENT_SOURCE_DIR}/shaders/${src}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shaders/${src} ${CMAKE_CURRENT_SOURCE_DIR}/shaders/floor_light.glsl
     COMMENT "SPIR-V (bench) ${src}"
     VERBATIM)
   list(APPEND _bench_shader_headers ${header})

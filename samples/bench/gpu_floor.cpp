@@ -5,9 +5,12 @@
 #include <cstring>
 #include <ctime>
 
+#include <glm/gtc/packing.hpp>
+
 #include "bench_shaders/floor_fullscreen.vert.spv.h"
 #include "bench_shaders/floor_gbuffer.frag.spv.h"
 #include "bench_shaders/floor_gbuffer.vert.spv.h"
+#include "bench_shaders/floor_shade.comp.spv.h"
 #include "bench_shaders/floor_shade.frag.spv.h"
 #include "bench_shaders/floor_shadow.vert.spv.h"
 #include "bench_shaders/floor_shadow_linear.frag.spv.h"
@@ -21,6 +24,7 @@ namespace irad::bench {
 namespace {
 
 constexpr uint32_t kMaxReps = 256;
+constexpr uint32_t kMaxLights = 64;  // floor_shade.frag's uniform blocks
 
 // irad's cube-face layout (shaders/shadow.vert): face f sees local r as (s.x r[a.x], s.y r[a.y])
 // with major axis s.z r[a.z], so samplerCube lookups with the local direction land on it.
@@ -580,10 +584,32 @@ Result<std::unique_ptr<FloorShading>> FloorShading::create(const VulkanContext& 
         lights.push_back({glm::vec4(vpl.position, 1.0f / shadows.farPlane()), glm::vec4(n, float(c)),
                           glm::vec4(t, shadows.nearPlane()), glm::vec4(b, 0), glm::vec4(vpl.power, 0)});
     }
+    if (lights.size() > kMaxLights) return Status::failure("the floor's light pass holds at most 64 lights");
     f->lights_ = uint32_t(lights.size());
-    auto lb = upload(ctx, lights.data(), lights.size() * sizeof(Light), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    f->nearPlane_ = shadows.nearPlane();
+    f->invFar_ = 1.0f / shadows.farPlane();
+    // Sized for the shaders' uniform blocks, which declare kMaxLights.
+    lights.resize(kMaxLights, Light{});
+    auto lb = upload(ctx, lights.data(), lights.size() * sizeof(Light),
+                     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
     if (!lb) return lb.status();
     f->lightBuffer_ = std::move(*lb);
+    // LightFormulation::Half: the frame and the power as 16-bit floats, two to a uint.
+    struct PackedLight {
+        glm::vec4 position;
+        glm::uvec4 frame, rest;
+    };
+    std::vector<PackedLight> packed;
+    for (const Light& l : lights) {
+        auto half2 = [](float a, float b) { return glm::packHalf2x16(glm::vec2(a, b)); };
+        packed.push_back({l.position,
+                          {half2(l.normal.x, l.normal.y), half2(l.normal.z, l.normal.w),
+                           half2(l.tangent.x, l.tangent.y), half2(l.tangent.z, l.bitangent.x)},
+                          {half2(l.bitangent.y, l.bitangent.z), half2(l.power.x, l.power.y), half2(l.power.z, 0), 0}});
+    }
+    auto pb = upload(ctx, packed.data(), packed.size() * sizeof(PackedLight), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+    if (!pb) return pb.status();
+    f->packedLights_ = std::move(*pb);
 
     const VkFormat formats[3] = {VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT,
                                  VK_FORMAT_R16G16B16A16_SFLOAT};
@@ -613,7 +639,8 @@ Result<std::unique_ptr<FloorShading>> FloorShading::create(const VulkanContext& 
     ad.format = VK_FORMAT_R32G32B32A32_SFLOAT;
     ad.width = width;
     ad.height = height;
-    ad.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    ad.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT |
+               VK_IMAGE_USAGE_STORAGE_BIT;
     auto acc = GpuImage::create(ctx, ad);
     if (!acc) return acc.status();
     f->accumulation_ = std::move(*acc);
@@ -649,39 +676,49 @@ Result<std::unique_ptr<FloorShading>> FloorShading::create(const VulkanContext& 
     VkSampler smp = f->sampler_;
     f->work_.own([dev, smp] { vkDestroySampler(dev, smp, nullptr); });
 
-    const VkShaderStageFlags fsStage = VK_SHADER_STAGE_FRAGMENT_BIT;
+    const VkShaderStageFlags stages = VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
     if (Status s = makeSet(f->work_,
-                           {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fsStage},
-                            {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fsStage},
-                            {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fsStage},
-                            {3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fsStage},
-                            {4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, fsStage},
-                            {5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, fsStage}},
+                           {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, stages},
+                            {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, stages},
+                            {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, stages},
+                            {3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, stages},
+                            {4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stages},
+                            {5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, stages},
+                            {6, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, stages},
+                            {7, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, stages},
+                            {8, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, stages}},
                            f->setLayout_, f->set_);
         !s)
         return s;
-    VkDescriptorImageInfo images[6];
+    VkDescriptorImageInfo images[9];
     for (int t = 0; t < 3; ++t) images[t] = {smp, f->targets_[t].view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     images[3] = {smp, shadows.cubeArrayView(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     images[5] = {smp, shadows.layerArrayView(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    VkDescriptorBufferInfo lbi{f->lightBuffer_.handle(), 0, VK_WHOLE_SIZE};
-    VkWriteDescriptorSet writes[6]{};
-    for (uint32_t w = 0; w < 6; ++w) {
+    images[8] = {VK_NULL_HANDLE, f->accumulation_.view(), VK_IMAGE_LAYOUT_GENERAL};
+    VkDescriptorBufferInfo buffers[9];
+    buffers[4] = buffers[6] = {f->lightBuffer_.handle(), 0, VK_WHOLE_SIZE};
+    buffers[7] = {f->packedLights_.handle(), 0, VK_WHOLE_SIZE};
+    VkWriteDescriptorSet writes[9]{};
+    for (uint32_t w = 0; w < 9; ++w) {
         writes[w] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
         writes[w].dstSet = f->set_;
         writes[w].dstBinding = w;
         writes[w].descriptorCount = 1;
-        writes[w].descriptorType = w != 4 ? VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-        if (w != 4) writes[w].pImageInfo = &images[w];
-        else writes[w].pBufferInfo = &lbi;
+        const bool buffer = w == 4 || w == 6 || w == 7;
+        writes[w].descriptorType = w == 4   ? VK_DESCRIPTOR_TYPE_STORAGE_BUFFER
+                                   : buffer ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER
+                                   : w == 8 ? VK_DESCRIPTOR_TYPE_STORAGE_IMAGE
+                                            : VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+        if (buffer) writes[w].pBufferInfo = &buffers[w];
+        else writes[w].pImageInfo = &images[w];
     }
-    vkUpdateDescriptorSets(dev, 6, writes, 0, nullptr);
+    vkUpdateDescriptorSets(dev, 9, writes, 0, nullptr);
     f->shadowResolution_ = shadows.resolution();
 
     auto gl = makeLayout(f->work_, VK_NULL_HANDLE, sizeof(glm::mat4), VK_SHADER_STAGE_VERTEX_BIT);
     if (!gl) return gl.status();
     f->gbufferLayout_ = *gl;
-    auto ll = makeLayout(f->work_, f->setLayout_, 12, VK_SHADER_STAGE_FRAGMENT_BIT);
+    auto ll = makeLayout(f->work_, f->setLayout_, 20, stages);
     if (!ll) return ll.status();
     f->lightLayout_ = *ll;
 
@@ -689,7 +726,8 @@ Result<std::unique_ptr<FloorShading>> FloorShading::create(const VulkanContext& 
     auto gfs = f->work_.shader(floor_gbuffer_frag, sizeof(floor_gbuffer_frag));
     auto fvs = f->work_.shader(floor_fullscreen_vert, sizeof(floor_fullscreen_vert));
     auto sfs = f->work_.shader(floor_shade_frag, sizeof(floor_shade_frag));
-    for (auto* r : {&gvs, &gfs, &fvs, &sfs})
+    auto scs = f->work_.shader(floor_shade_comp, sizeof(floor_shade_comp));
+    for (auto* r : {&gvs, &gfs, &fvs, &sfs, &scs})
         if (!*r) return r->status();
     PipelineDesc gd;
     gd.vs = *gvs;
@@ -710,7 +748,8 @@ Result<std::unique_ptr<FloorShading>> FloorShading::create(const VulkanContext& 
     f->work_.own([dev, gpp] { vkDestroyPipeline(dev, gpp, nullptr); });
     f->lightVs_ = *fvs;
     f->lightFs_ = *sfs;
-    if (auto lp = f->lightPipeline({}); !lp) return lp.status();
+    f->lightCs_ = *scs;
+    if (auto lp = f->lightPipeline({}, f->lights_); !lp) return lp.status();
 
     // The accumulation starts cleared in GENERAL; the G-buffer is filled once.
     GpuImage& accImage = f->accumulation_;
@@ -738,28 +777,88 @@ FloorShading::~FloorShading() {
     for (auto& p : lightPipelines_) vkDestroyPipeline(dev, p.second, nullptr);
 }
 
-Result<VkPipeline> FloorShading::lightPipeline(LightVariant v) {
-    int key = v.lookup | (v.linear ? 4 : 0);
+const char* formulationName(LightFormulation f) {
+    switch (f) {
+    case LightFormulation::Storage: return "storage";
+    case LightFormulation::Uniform: return "uniform";
+    case LightFormulation::Lean: return "lean";
+    case LightFormulation::Unrolled: return "unrolled";
+    case LightFormulation::Rejection: return "rejection";
+    case LightFormulation::Half: return "half";
+    case LightFormulation::Compute: return "compute";
+    }
+    return "?";
+}
+
+Result<VkPipeline> FloorShading::lightPipeline(LightVariant v, uint32_t lights) {
+    const bool unrolled = v.formulation == LightFormulation::Unrolled;
+    int key = v.lookup | (v.linear ? 4 : 0) | int(v.formulation) << 3 | int(unrolled ? lights : 0) << 6;
     for (auto& p : lightPipelines_)
         if (p.first == key) return p.second;
+    VkPipeline pipeline = VK_NULL_HANDLE;
+    if (v.formulation == LightFormulation::Compute) {
+        if (v.lookup != 0 || v.linear) return Status::failure("the compute light pass has the default lookup only");
+        VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+        info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+        info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+        info.stage.module = lightCs_;
+        info.stage.pName = "main";
+        info.layout = lightLayout_;
+        IRAD_VK_TRY(vkCreateComputePipelines(work_.ctx().device(), VK_NULL_HANDLE, 1, &info, nullptr, &pipeline));
+    } else {
+        struct {
+            int32_t lookup;
+            VkBool32 linear;
+            int32_t formulation;
+            uint32_t count;
+        } spec{v.lookup, v.linear ? VK_TRUE : VK_FALSE, int32_t(v.formulation), lights};
+        VkSpecializationMapEntry entries[4] = {{0, 0, 4}, {1, 4, 4}, {2, 8, 4}, {3, 12, 4}};
+        VkSpecializationInfo si{4, entries, sizeof(spec), &spec};
+        PipelineDesc ld;
+        ld.vs = lightVs_;
+        ld.fs = lightFs_;
+        ld.layout = lightLayout_;
+        ld.renderPass = lightPass_;
+        ld.colorAttachments = 1;
+        ld.additive = true;
+        ld.fsSpec = &si;
+        auto lp = makePipeline(work_.ctx(), ld);
+        if (!lp) return lp.status();
+        pipeline = *lp;
+    }
+    lightPipelines_.push_back({key, pipeline});
+    return pipeline;
+}
+
+void FloorShading::recordLights(VkCommandBuffer cmd, VkPipeline pipeline, bool compute, uint32_t base,
+                                uint32_t lights) const {
     struct {
-        int32_t lookup;
-        VkBool32 linear;
-    } spec{v.lookup, v.linear ? VK_TRUE : VK_FALSE};
-    VkSpecializationMapEntry entries[2] = {{0, 0, 4}, {1, 4, 4}};
-    VkSpecializationInfo si{2, entries, sizeof(spec), &spec};
-    PipelineDesc ld;
-    ld.vs = lightVs_;
-    ld.fs = lightFs_;
-    ld.layout = lightLayout_;
-    ld.renderPass = lightPass_;
-    ld.colorAttachments = 1;
-    ld.additive = true;
-    ld.fsSpec = &si;
-    auto lp = makePipeline(work_.ctx(), ld);
-    if (!lp) return lp.status();
-    lightPipelines_.push_back({key, *lp});
-    return *lp;
+        uint32_t base, count;
+        int32_t resolution;
+        float nearPlane, invFar;
+    } push{base, lights, int32_t(shadowResolution_), nearPlane_, invFar_};
+    const VkShaderStageFlags stages = VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
+    if (compute) {
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, lightLayout_, 0, 1, &set_, 0, nullptr);
+        vkCmdPushConstants(cmd, lightLayout_, stages, 0, sizeof(push), &push);
+        vkCmdDispatch(cmd, (width_ + 7) / 8, (height_ + 7) / 8, 1);
+        // The next pass reads and writes the same pixels.
+        barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+        return;
+    }
+    VkRenderPassBeginInfo begin{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+    begin.renderPass = lightPass_;
+    begin.framebuffer = lightFb_;
+    begin.renderArea = {{0, 0}, {width_, height_}};
+    vkCmdBeginRenderPass(cmd, &begin, VK_SUBPASS_CONTENTS_INLINE);
+    setViewport(cmd, width_, height_);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, lightLayout_, 0, 1, &set_, 0, nullptr);
+    vkCmdPushConstants(cmd, lightLayout_, stages, 0, sizeof(push), &push);
+    vkCmdDraw(cmd, 3, 1, 0, 0);
+    vkCmdEndRenderPass(cmd);
 }
 
 Result<GpuTiming> FloorShading::runGBuffer(uint32_t reps) {
@@ -786,25 +885,14 @@ Result<GpuTiming> FloorShading::runGBuffer(uint32_t reps) {
 
 Result<GpuTiming> FloorShading::runLights(uint32_t lightsPerPass, uint32_t passes, uint32_t reps, LightVariant v) {
     lightsPerPass = std::min(lightsPerPass, lights_);
-    auto pipe = lightPipeline(v);
+    auto pipe = lightPipeline(v, lightsPerPass);
     if (!pipe) return pipe.status();
     VkPipeline pipeline = *pipe;
+    const bool compute = v.formulation == LightFormulation::Compute;
     return work_.time(reps, [&](VkCommandBuffer cmd, uint32_t) {
-        for (uint32_t p = 0; p < passes; ++p) {
-            VkRenderPassBeginInfo begin{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
-            begin.renderPass = lightPass_;
-            begin.framebuffer = lightFb_;
-            begin.renderArea = {{0, 0}, {width_, height_}};
-            vkCmdBeginRenderPass(cmd, &begin, VK_SUBPASS_CONTENTS_INLINE);
-            setViewport(cmd, width_, height_);
-            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
-            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, lightLayout_, 0, 1, &set_, 0, nullptr);
-            uint32_t push[3] = {(p * lightsPerPass) % std::max(1u, lights_ - lightsPerPass + 1), lightsPerPass,
-                                shadowResolution_};
-            vkCmdPushConstants(cmd, lightLayout_, VK_SHADER_STAGE_FRAGMENT_BIT, 0, 12, push);
-            vkCmdDraw(cmd, 3, 1, 0, 0);
-            vkCmdEndRenderPass(cmd);
-        }
+        for (uint32_t p = 0; p < passes; ++p)
+            recordLights(cmd, pipeline, compute, (p * lightsPerPass) % std::max(1u, lights_ - lightsPerPass + 1),
+                         lightsPerPass);
     });
 }
 
@@ -817,34 +905,25 @@ void barrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkAccessFlags srcAcc
 }
 
 Result<std::vector<float>> FloorShading::renderAndRead(uint32_t lights, LightVariant v) {
-    auto pipe = lightPipeline(v);
+    auto pipe = lightPipeline(v, lights);
     if (!pipe) return pipe.status();
     VkPipeline pipeline = *pipe;
     const VkDeviceSize bytes = VkDeviceSize(width_) * height_ * 16;
     auto buffer = GpuBuffer::create(work_.ctx(), bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
     if (!buffer) return buffer.status();
+    const VkPipelineStageFlags writers =
+        VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
     Status s = work_.once([&](VkCommandBuffer cmd) {
         barrier(cmd, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, VK_ACCESS_MEMORY_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
                 VK_ACCESS_TRANSFER_WRITE_BIT);
         VkClearColorValue zero{};
         VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
         vkCmdClearColorImage(cmd, accumulation_.handle(), VK_IMAGE_LAYOUT_GENERAL, &zero, 1, &range);
-        barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
-                VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
-                VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT);
-        VkRenderPassBeginInfo begin{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
-        begin.renderPass = lightPass_;
-        begin.framebuffer = lightFb_;
-        begin.renderArea = {{0, 0}, {width_, height_}};
-        vkCmdBeginRenderPass(cmd, &begin, VK_SUBPASS_CONTENTS_INLINE);
-        setViewport(cmd, width_, height_);
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, lightLayout_, 0, 1, &set_, 0, nullptr);
-        uint32_t push[3] = {0, lights, shadowResolution_};
-        vkCmdPushConstants(cmd, lightLayout_, VK_SHADER_STAGE_FRAGMENT_BIT, 0, 12, push);
-        vkCmdDraw(cmd, 3, 1, 0, 0);
-        vkCmdEndRenderPass(cmd);
-        barrier(cmd, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT,
+        barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, writers,
+                VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_SHADER_READ_BIT |
+                    VK_ACCESS_SHADER_WRITE_BIT);
+        recordLights(cmd, pipeline, v.formulation == LightFormulation::Compute, 0, lights);
+        barrier(cmd, writers, VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_SHADER_WRITE_BIT,
                 VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
         VkBufferImageCopy copy{};
         copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
@@ -864,12 +943,15 @@ Result<FloorShading::VisibilityCheck> FloorShading::checkVisibility(FloorShadows
     if (auto r = shadows.run(linearMaps, shadows.cubeCount(), 1); !r) return r.status();
     LightVariant irad;
     irad.linear = true;
+    irad.formulation = LightFormulation::Storage;
     auto a = renderAndRead(lights_, irad);
     if (!a) return a.status();
     if (auto r = shadows.run({}, shadows.cubeCount(), 1); !r) return r.status();
-    auto b = renderAndRead(lights_, {});
+    LightVariant plain;
+    plain.formulation = LightFormulation::Storage;
+    auto b = renderAndRead(lights_, plain);
     if (!b) return b.status();
-    LightVariant fetch;
+    LightVariant fetch = plain;
     fetch.lookup = 1;
     auto c = renderAndRead(lights_, fetch);
     if (!c) return c.status();
@@ -897,6 +979,44 @@ Result<FloorShading::VisibilityCheck> FloorShading::checkVisibility(FloorShadows
     check.pixelsReversedZ = covered ? double(diffAB) / double(covered) : 0;
     check.pixelsFetch = covered ? double(diffBC) / double(covered) : 0;
     return check;
+}
+
+Result<std::vector<FloorShading::FormulationError>> FloorShading::checkFormulations(FloorShadows& shadows) {
+    if (auto r = shadows.run({}, shadows.cubeCount(), 1); !r) return r.status();
+    std::vector<std::vector<float>> images;
+    for (LightFormulation f : kLightFormulations) {
+        LightVariant v;
+        v.formulation = f;
+        auto image = renderAndRead(lights_, v);
+        if (!image) return image.status();
+        images.push_back(std::move(*image));
+    }
+    const std::vector<float>& ref = images[0];
+    double mean = 0;
+    size_t covered = 0;
+    for (size_t p = 0; p < ref.size() / 4; ++p)
+        if (ref[4 * p + 3] > 0) {
+            ++covered;
+            for (int c = 0; c < 3; ++c) mean += ref[4 * p + c];
+        }
+    mean /= std::max<double>(1, 3.0 * double(covered));
+    std::vector<FormulationError> errors;
+    for (const std::vector<float>& image : images) {
+        double sum2 = 0, worst = 0;
+        for (size_t p = 0; p < ref.size() / 4; ++p) {
+            if (ref[4 * p + 3] <= 0) continue;
+            for (int c = 0; c < 3; ++c) {
+                double d = double(image[4 * p + c]) - ref[4 * p + c];
+                sum2 += d * d;
+                worst = std::max(worst, std::abs(d));
+            }
+        }
+        FormulationError e;
+        e.relRmse = mean > 0 ? std::sqrt(sum2 / std::max<double>(1, 3.0 * double(covered))) / mean : 0;
+        e.maxRelative = mean > 0 ? worst / mean : 0;
+        errors.push_back(e);
+    }
+    return errors;
 }
 
 }  // namespace irad::bench

@@ -98,9 +98,25 @@ private:
     std::vector<std::pair<int, VkPipeline>> pipelines_;  // key: faces | cull << 4 | linear << 5
 };
 
+// How the light pass gets its lights and runs its loop (shaders/floor_shade.frag, .comp).
+enum class LightFormulation {
+    Storage,    // storage buffer, looped (the floor before: lavapipe loads it lane by lane)
+    Uniform,    // uniform block, looped
+    Lean,       // uniform block, 9 of the 18 components read, the frame rebuilt: the floor
+    Unrolled,   // lean, the count a specialisation constant, the loop unrolled
+    Rejection,  // lean; per pixel only the lights that face it are evaluated
+    Half,       // uniform block of lights packed in 16-bit floats (position 32-bit)
+    Compute,    // compute shader, 8x8 tiles, the lights staged in shared memory per tile
+};
+const char* formulationName(LightFormulation f);
+inline constexpr LightFormulation kLightFormulations[] = {
+    LightFormulation::Storage,   LightFormulation::Uniform, LightFormulation::Lean,   LightFormulation::Unrolled,
+    LightFormulation::Rejection, LightFormulation::Half,    LightFormulation::Compute};
+
 struct LightPassVariant {
     int lookup = 0;       // 0: samplerCubeArray, 1: face by hand + texelFetch, 2: none (shaders/floor_shade.frag)
     bool linear = false;  // maps in irad's distance / far encoding instead of reversed-Z near / ma
+    LightFormulation formulation = LightFormulation::Lean;
 };
 
 class FloorShading {
@@ -128,17 +144,28 @@ public:
     };
     Result<VisibilityCheck> checkVisibility(FloorShadows& shadows);
 
+    // Renders the 32-light image with each of kLightFormulations (after `shadows`' default maps)
+    // and compares it with the first's, the storage buffer's: relRMSE over the covered pixels' RGB, and the
+    // largest per-pixel difference relative to the image's mean.
+    struct FormulationError {
+        double relRmse = 0, maxRelative = 0;
+    };
+    Result<std::vector<FormulationError>> checkFormulations(FloorShadows& shadows);
+
 private:
     explicit FloorShading(const VulkanContext& ctx) : work_(ctx) {}
-    Result<VkPipeline> lightPipeline(LightVariant v);
+    Result<VkPipeline> lightPipeline(LightVariant v, uint32_t lights);
     Result<std::vector<float>> renderAndRead(uint32_t lights, LightVariant v);
     GpuWork work_;
     uint32_t shadowResolution_ = 0;
-    VkShaderModule lightVs_ = VK_NULL_HANDLE, lightFs_ = VK_NULL_HANDLE;
+    VkShaderModule lightVs_ = VK_NULL_HANDLE, lightFs_ = VK_NULL_HANDLE, lightCs_ = VK_NULL_HANDLE;
     std::vector<std::pair<int, VkPipeline>> lightPipelines_;
+    // Records the light pass: `lights` lights from `base`, one render pass (or dispatch).
+    void recordLights(VkCommandBuffer cmd, VkPipeline pipeline, bool compute, uint32_t base, uint32_t lights) const;
     uint32_t width_ = 0, height_ = 0, lights_ = 0, indexCount_ = 0;
     glm::mat4 clipFromWorld_{1.0f};
-    GpuBuffer vertices_, indices_, lightBuffer_;
+    float nearPlane_ = 0, invFar_ = 1;
+    GpuBuffer vertices_, indices_, lightBuffer_, packedLights_;
     GpuImage targets_[3], depth_, accumulation_;
     VkSampler sampler_ = VK_NULL_HANDLE;
     VkRenderPass gbufferPass_ = VK_NULL_HANDLE, lightPass_ = VK_NULL_HANDLE;

@@ -226,6 +226,25 @@ void checkVisibility(benchmark::State& st) {
     st.counters["pixels_texelFetch"] = c.pixelsFetch;
 }
 
+// Every light-pass formulation's 32-light image against the storage buffer's.
+void checkFormulations(benchmark::State& st) {
+    SceneData& d = sceneData(0);
+    FloorShading& s = floorShading(0, kImage);
+    std::vector<FloorShading::FormulationError> errors;
+    for (auto _ : st) {
+        auto t0 = Clock::now();
+        auto r = s.checkFormulations(*d.shadows);
+        if (!r) fail(r.message());
+        errors = *r;
+        st.SetIterationTime(since(t0));
+    }
+    for (size_t i = 0; i < errors.size(); ++i) {
+        std::string name = formulationName(kLightFormulations[i]);
+        st.counters["relRMSE_" + name] = errors[i].relRmse;
+        st.counters["maxrel_" + name] = errors[i].maxRelative;
+    }
+}
+
 // (c) rays: bare Embree, irad's RayScene, irad's walk.
 
 void floorEmbree(benchmark::State& st, uint64_t tris, unsigned threads) {
@@ -406,6 +425,15 @@ void registerAll() {
                           [fetch](benchmark::State& st) { floorLights(st, kImage, kBatch, 1, 4, fetch); }));
     gpu(RegisterBenchmark("probe/light/cornell/512/lights:32+nolookup",
                           [none](benchmark::State& st) { floorLights(st, kImage, kBatch, 1, 4, none); }));
+    // The floor's formulation is LightFormulation::Lean; the others as probes against it.
+    for (LightFormulation f : kLightFormulations) {
+        if (f == LightFormulation::Lean) continue;
+        FloorShading::LightVariant v;
+        v.formulation = f;
+        gpu(RegisterBenchmark(("probe/light/cornell/512/lights:32+" + std::string(formulationName(f))).c_str(),
+                              [v](benchmark::State& st) { floorLights(st, kImage, kBatch, 1, 4, v); }));
+    }
+    gpu(RegisterBenchmark("check/formulations/cornell/512", checkFormulations)->Repetitions(1), 1);
     gpu(RegisterBenchmark("check/visibility/cornell/512", checkVisibility)->Repetitions(1), 1);
     // (c) rays.
     for (unsigned threads : {1u, 2u}) {
@@ -596,6 +624,30 @@ void printSummary(const std::string& loadStart, const std::string& device) {
              "depth vs irad's distance/far encoding "
           << fmt(get(c, "relL1_reversedZ")) << " (" << fmt(get(c, "pixels_reversedZ")) << "); texelFetch vs cube lookup "
           << fmt(get(c, "relL1_texelFetch")) << " (" << fmt(get(c, "pixels_texelFetch")) << ")\n";
+    }
+
+    {
+        // ns per pixel and light: us per light over the 512^2 pixels.
+        const double perPixel = 1e3 / (double(kImage) * kImage);
+        const std::string c = "check/formulations/cornell/512";
+        const std::string storage = "probe/light/cornell/512/lights:32+storage";
+        o << "\nLight-pass formulations (512^2, 32 lights a pass; ns per pixel and light; image against the "
+             "storage buffer's: relRMSE, largest difference / mean)\n";
+        o << "| formulation | cpu ns | wall ns | ts ns | storage / this (cpu) | relRMSE | max diff |\n"
+          << "|---|---|---|---|---|---|---|\n";
+        for (LightFormulation f : kLightFormulations) {
+            std::string name = formulationName(f);
+            std::string n = f == LightFormulation::Lean ? fl : "probe/light/cornell/512/lights:32+" + name;
+            o << "| " << name << (f == LightFormulation::Lean ? " (the floor)" : "") << " | "
+              << fmt(perPixel * get(n, "cpu_us/light")) << " | " << fmt(perPixel * get(n, "us/light")) << " | "
+              << fmt(perPixel * get(n, "ts_us/light")) << " | "
+              << ratio(get(storage, "cpu_us/light"), get(n, "cpu_us/light")) << " | " << fmt(get(c, "relRMSE_" + name))
+              << " | " << fmt(get(c, "maxrel_" + name)) << " |\n";
+        }
+        const std::string s256 = "irad/session/cornell/512/paths:256";
+        o << "irad's shading (" << s256 << ", " << fmt(get(s256, "vpls"), 4) << " VPLs): "
+          << fmt(perPixel * get(s256, "shading_ts_us/vpl")) << " ns per pixel and VPL (ts), shadow maps + shading "
+          << fmt(perPixel * get(s256, "cpu_us/vpl")) << " cpu ns per pixel and VPL\n";
     }
 
     o << "\nirad against VPL count (Cornell, 512^2, all passes of a session)\n";

@@ -1,4 +1,5 @@
 #version 450
+#extension GL_GOOGLE_include_directive : require
 // The floor's light pass: Lambert, cos cos / d^2, one shadow-map lookup per light, looped over
 // pc.count lights of a cube-map array; blended ONE/ONE into RGBA32F by the pipeline.
 // Variants (specialisation constants), for the probes:
@@ -7,44 +8,77 @@
 //           2: no lookup (everything visible): the pass without its shadow test.
 //   kLinear false: the maps hold reversed-Z hardware depth near / ma (ma: distance along the
 //           face's major axis), true: distance / far written by the shadow pass (irad's encoding).
+// Where the lights come from, and how the loop runs (kFormulation; floor_shade.comp is the
+// compute formulation), measured against each other by irad_bench_floor:
+//   0 storage: a storage buffer, looped. lavapipe (Mesa 22.3) loads each component of a
+//     storage buffer in a fragment shader lane by lane, in a loop with a branch per lane;
+//   1 uniform: a uniform block, looped: each component is eight scalar loads, no branches;
+//   2 lean: the uniform block, only position, normal and power read (9 of the 18 components
+//     the light uses): the frame is rebuilt from the normal as the maps' was built (Duff et
+//     al. 2017), the cube index is the light's, far and near are push constants. The floor;
+//   3 unrolled: lean, with the pass's count a specialisation constant and the loop unrolled,
+//     so that every light's offset is a constant;
+//   4 rejection: lean; per pixel, a first loop marks the lights that face it (facing()), a
+//     second evaluates only those; the eight pixels of a SIMD vector run as many iterations as
+//     the busiest of them needs;
+//   5 half: the uniform block with the light's frame and power in 16-bit floats (packed), the
+//     position in 32-bit: fewer loads, and the error of half precision in the image.
 layout(constant_id = 0) const int kLookup = 0;
 layout(constant_id = 1) const bool kLinear = false;
+layout(constant_id = 2) const int kFormulation = 2;
+layout(constant_id = 3) const uint kCount = 1u;  // kFormulation 3: lights a pass
 
 layout(set = 0, binding = 0) uniform sampler2D gPosition;
 layout(set = 0, binding = 1) uniform sampler2D gNormal;
 layout(set = 0, binding = 2) uniform sampler2D gAlbedo;
 layout(set = 0, binding = 3) uniform samplerCubeArray shadows;
-struct Light {
-    vec4 position;   // w: 1/far
-    vec4 normal;     // w: cube index
-    vec4 tangent;    // w: near plane
-    vec4 bitangent;
-    vec4 power;
-};
-layout(std430, set = 0, binding = 4) readonly buffer Lights { Light lights[]; };
 layout(set = 0, binding = 5) uniform sampler2DArray shadowLayers;
-layout(push_constant) uniform Push { uint base; uint count; int resolution; } pc;
+layout(push_constant) uniform Push { uint base; uint count; int resolution; float nearPlane; float invFar; } pc;
 layout(location = 0) out vec4 outColor;
 
-// The cube face and texel a direction r (in the map's frame) lands on, by the Vulkan spec's
-// face-selection table (+X, -X, +Y, -Y, +Z, -Z; sc, tc, ma), nearest texel.
-float fetchFace(vec3 r, int cube) {
-    vec3 a = abs(r);
-    int face;
-    vec3 stm;  // sc, tc, |ma|
-    if (a.x >= a.y && a.x >= a.z) {
-        face = r.x >= 0.0 ? 0 : 1;
-        stm = vec3(r.x >= 0.0 ? -r.z : r.z, -r.y, a.x);
-    } else if (a.y >= a.z) {
-        face = r.y >= 0.0 ? 2 : 3;
-        stm = vec3(r.x, r.y >= 0.0 ? r.z : -r.z, a.y);
-    } else {
-        face = r.z >= 0.0 ? 4 : 5;
-        stm = vec3(r.z >= 0.0 ? r.x : -r.x, -r.y, a.z);
+float cubeLookup(vec4 c) { return texture(shadows, c).r; }
+
+#include "floor_light.glsl"
+
+const uint kMaxLights = 64u;
+layout(std430, set = 0, binding = 4) readonly buffer Lights { Light lights[]; };
+layout(std140, set = 0, binding = 6) uniform UniformLights { Light ulights[kMaxLights]; };
+// kFormulation 5: xyz, w 1/far; then half2 pairs (n.x n.y) (n.z cube) (t.x t.y) (t.z b.x) and
+// (b.y b.z) (P.r P.g) (P.b 0).
+struct PackedLight {
+    vec4 position;
+    uvec4 frame;
+    uvec4 rest;
+};
+layout(std140, set = 0, binding = 7) uniform PackedLights { PackedLight plights[kMaxLights]; };
+
+Light lightAt(uint k) {
+    if (kFormulation == 0) return lights[pc.base + k];
+    if (kFormulation == 1) return ulights[pc.base + k];
+    if (kFormulation == 5) {
+        PackedLight p = plights[pc.base + k];
+        vec2 nxy = unpackHalf2x16(p.frame.x), nzc = unpackHalf2x16(p.frame.y);
+        vec2 txy = unpackHalf2x16(p.frame.z), tzbx = unpackHalf2x16(p.frame.w);
+        vec2 byz = unpackHalf2x16(p.rest.x), prg = unpackHalf2x16(p.rest.y), pb = unpackHalf2x16(p.rest.z);
+        Light l;
+        l.position = p.position;
+        l.normal = vec4(nxy, nzc);
+        l.tangent = vec4(txy, tzbx.x, pc.nearPlane);
+        l.bitangent = vec4(tzbx.y, byz, 0.0);
+        l.power = vec4(prg, pb.x, 0.0);
+        return l;
     }
-    vec2 uv = 0.5 * (stm.xy / stm.z + 1.0);
-    ivec2 texel = clamp(ivec2(uv * float(pc.resolution)), ivec2(0), ivec2(pc.resolution - 1));
-    return texelFetch(shadowLayers, ivec3(texel, cube * 6 + face), 0).r;
+    Light l;
+    l.position = vec4(ulights[pc.base + k].position.xyz, pc.invFar);
+    vec3 n = ulights[pc.base + k].normal.xyz;
+    l.normal = vec4(n, float(pc.base + k));
+    float s = n.z >= 0.0 ? 1.0 : -1.0;
+    float a = -1.0 / (s + n.z);
+    float c = n.x * n.y * a;
+    l.tangent = vec4(1.0 + s * n.x * n.x * a, s * c, -s * n.x, pc.nearPlane);
+    l.bitangent = vec4(c, s + n.y * n.y * a, -n.y, 0.0);
+    l.power = vec4(ulights[pc.base + k].power.rgb, 0.0);
+    return l;
 }
 
 void main() {
@@ -56,28 +90,24 @@ void main() {
     }
     vec3 n = texelFetch(gNormal, p, 0).xyz;
     vec3 sum = vec3(0.0);
-    for (uint k = 0u; k < pc.count; ++k) {
-        Light l = lights[pc.base + k];
-        vec3 d = x.xyz - l.position.xyz;
-        float d2 = dot(d, d);
-        vec3 w = d * inversesqrt(d2);
-        float g = max(dot(n, -w), 0.0) * max(dot(l.normal.xyz, w), 0.0) / d2;
-        // irad's bias: the receiver pushed off its surface by 1.5 texel footprints, one more of slack.
-        float footprint = sqrt(d2) * 2.0 / float(pc.resolution);
-        vec3 o = d + n * (1.5 * footprint);
-        vec3 local = vec3(dot(o, l.tangent.xyz), dot(o, l.bitangent.xyz), dot(o, l.normal.xyz));
-        float stored = kLinear ? 1.0 : 0.0;
-        if (kLookup == 0) stored = texture(shadows, vec4(local, l.normal.w)).r;
-        else if (kLookup == 1) stored = fetchFace(local, int(l.normal.w));
-        float visible;
-        if (kLinear) {
-            visible = (length(o) - footprint) * l.position.w <= stored ? 1.0 : 0.0;
-        } else {
-            // Visible if the receiver's ma is not beyond the occluder's, near / stored.
-            float ma = max(max(abs(local.x), abs(local.y)), abs(local.z));
-            visible = l.tangent.w >= stored * (ma - footprint) ? 1.0 : 0.0;
+    if (kFormulation == 3) {
+#define STEP(k) if (k < kCount) sum += lightFrom(lightAt(k), x.xyz, n);
+#define STEP4(k) STEP(k) STEP(k + 1) STEP(k + 2) STEP(k + 3)
+#define STEP16(k) STEP4(k) STEP4(k + 4) STEP4(k + 8) STEP4(k + 12)
+        STEP16(0) STEP16(16) STEP16(32) STEP16(48)
+    } else if (kFormulation == 4) {
+        for (uint first = 0u; first < pc.count; first += 32u) {
+            uint marked = 0u;
+            for (uint j = 0u; j < 32u && first + j < pc.count; ++j)
+                if (facing(lightAt(first + j), x.xyz, n)) marked |= 1u << j;
+            while (marked != 0u) {
+                uint j = uint(findLSB(marked));
+                marked &= marked - 1u;
+                sum += lightFrom(lightAt(first + j), x.xyz, n);
+            }
         }
-        sum += l.power.rgb * (g * visible);
+    } else {
+        for (uint k = 0u; k < pc.count; ++k) sum += lightFrom(lightAt(k), x.xyz, n);
     }
     outColor = vec4(texelFetch(gAlbedo, p, 0).rgb * 0.318309886 * sum, 1.0);
 }
