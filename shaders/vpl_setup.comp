@@ -3,7 +3,8 @@
 #include "common.glsl"
 
 // Per-light bookkeeping on the GPU: from the walk's compact VPL records, the frame each
-// shadow map is rendered and looked up in (shadowBasis, common.glsl), and the record layout the shadow and shading passes read, pass by pass.
+// shadow map is rendered and looked up in (shadowBasis, common.glsl), and the record layout
+// the shadow and shading passes read, pass by pass.
 layout(local_size_x = 64) in;
 
 struct VplInput {

@@ -44,8 +44,10 @@ Result<std::unique_ptr<VplSetupPass>> VplSetupPass::create(const VulkanContext& 
     // VPL i goes to pass i % passes, slot i / passes.
     for (size_t i = 0; i < vpls.size(); ++i)
         in[uint64_t(i % passes) * passStride + i / passes] = toGpuInput(vpls[i]);
+    // Read as a storage buffer by the shadow pass, as a uniform block by the shading pass.
     auto recordBuffer = GpuBuffer::create(ctx, std::max<uint64_t>(1, records) * sizeof(GpuVpl),
-                                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, false);
+                                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                                          false);
     if (!recordBuffer) return recordBuffer.status();
     pass->records_ = std::move(*recordBuffer);
 
