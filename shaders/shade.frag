@@ -9,29 +9,37 @@ layout(constant_id = 2) const bool kHasDirectional = false;
 // The receivers' BRDF: false, SPEC §1's Lambertian rho/pi; true, glTF's metallic-roughness BRDF
 // (render/brdf.h), which reads the G-buffer's fifth target and the camera position.
 layout(constant_id = 3) const bool kSpecular = false;
+// Records in a pass's window of the VPL buffer (the size of the uniform block below).
+layout(constant_id = 4) const uint kPassStride = 1u;
+// T: interleaved sampling over T x T pixel tiles; 1: off. A constant, so that the pixel's class
+// costs no integer division per lane.
+layout(constant_id = 5) const uint kInterleave = 1u;
+// The shadow maps' texels per side. A cube face's resolution - 2 inner texels span its 90
+// degrees and one more on each side reaches past its edge (cubeFaceSpan, render/shadow_pass.h).
+layout(constant_id = 6) const uint kShadowResolution = 256u;
 
 layout(set = 0, binding = 0) uniform sampler2D gPosition;
 layout(set = 0, binding = 1) uniform sampler2D gNormal;
 layout(set = 0, binding = 2) uniform sampler2D gAlbedo;
 layout(set = 0, binding = 3) uniform sampler2D gEmission;
-layout(set = 0, binding = 4) uniform samplerCubeArray shadowCubes;
-layout(set = 0, binding = 5) uniform sampler2DArray shadowLayers;
-layout(std430, set = 0, binding = 6) readonly buffer Vpls { GpuVpl vpls[]; };
+// Every shadow map face, layer 6 slot + face: a directional light's map in its slot's face 0.
+layout(set = 0, binding = 4) uniform sampler2DArray shadowMaps;
+// The pass's VPLs. A uniform block, not a storage buffer: lavapipe turns each component of a
+// storage-buffer load in a fragment shader into a branchy loop over the eight lanes, and each
+// uniform-block component into eight scalar loads (docs/performance-shading.md).
+layout(std140, set = 0, binding = 6) uniform Vpls { GpuVpl vpls[kPassStride]; };
 layout(set = 0, binding = 7) uniform sampler2D gSpecular;  // f0, alpha (the albedo target when !kSpecular)
 layout(std430, set = 0, binding = 8) readonly buffer Cameras { CameraData cameras[]; };
 
 layout(push_constant) uniform Push {
-    uint vplBase;
+    vec4 sceneCenter;
     uint vplCount;
     float emissionWeight;  // 1 / passes: the directly seen emission is averaged over the jitter
-    float texelAngle;      // 2 / shadow resolution: a cube texel's footprint at unit distance
     float invFar;          // 1 / the depth range the shadow maps store
     float maxGeometryTerm; // the clamp on cos cos / d^2; 0: no clamp
     float mapRadius;       // half-width of a directional light's orthographic map
     float minDistance2;    // the distance clamp: d^2 >= this in G; 0: off
-    vec4 sceneCenter;
     float nearPlane;       // the cube maps' near plane
-    uint interleave;       // T: interleaved sampling over T x T pixel tiles; 1: off
     uint classOffset;      // rotates which pixels shade which of the pass's VPLs, pass by pass
 } pc;
 
@@ -42,102 +50,90 @@ layout(location = 1) out vec4 outEmission;
 
 void writeOutputs(vec3 vplLight, vec3 le) {
     vec4 emission = vec4(pc.emissionWeight * le, pc.emissionWeight);
-    bool separate = pc.interleave > 1u;
+    bool separate = kInterleave > 1u;
     outColor = vec4(vplLight, 0.0) + (separate ? vec4(0.0) : emission);
     outEmission = separate ? emission : vec4(0.0);
 }
 
-// Cube face f sees local direction r as sc = s.x r[a.x], tc = s.y r[a.y], ma = s.z r[a.z]
-// (a = kFaceAxes[f], s = kFaceSigns[f]: the Vulkan spec's "Cube Map Face Selection" table, as
-// shadow.vert renders the faces); cubeFace picks the face a lookup of r lands on.
-const ivec3 kFaceAxes[6] = ivec3[](ivec3(2, 1, 0), ivec3(2, 1, 0), ivec3(0, 2, 1), ivec3(0, 2, 1), ivec3(0, 1, 2),
-                                   ivec3(0, 1, 2));
-const vec3 kFaceSigns[6] = vec3[](vec3(-1, -1, 1), vec3(1, -1, -1), vec3(1, 1, 1), vec3(1, -1, -1), vec3(1, -1, 1),
-                                  vec3(-1, -1, -1));
+// The cube face a lookup of r lands on: its layer within the slot (+X, -X, +Y, -Y, +Z, -Z) and
+// the rows taking r to its (sc, tc, ma), as in the Vulkan spec's "Cube Map Face Selection" table
+// and shadow.vert. Built from selects rather than indexed by face: llvmpipe turns a vector
+// indexed per lane into a trip through memory for each lane, which costs more than the lighting.
+struct CubeFace {
+    float layer;
+    vec3 sc, tc, ma;  // orthonormal rows; the face's coordinates of r are dot(row, r)
+};
 
-int cubeFace(vec3 r) {
-    vec3 a = abs(r);
-    if (a.x >= a.y && a.x >= a.z) return r.x >= 0.0 ? 0 : 1;
-    if (a.y >= a.z) return r.y >= 0.0 ? 2 : 3;
-    return r.z >= 0.0 ? 4 : 5;
-}
-
-// The local direction through the point st (the face's coordinates, |st| may exceed 1) of face f.
-vec3 faceDirection(ivec3 a, vec3 s, vec2 st) {
-    vec3 r;
-    r[a.x] = s.x * st.x;
-    r[a.y] = s.y * st.y;
-    r[a.z] = s.z;
-    return r;
-}
-
-// The stored S of the texel nearest the direction r (major component 1 on face a), expressed on
-// that face's major axis even where r lies beyond the face's edge: there the texel belongs to
-// the neighbouring face and holds near over the distance along its own major axis, max |r|.
-float storedOnFace(vec3 r, uint layer) {
+CubeFace cubeFaceOf(vec3 r) {
     vec3 m = abs(r);
-    return texture(shadowCubes, vec4(r, float(layer))).r * max(max(m.x, m.y), m.z);
+    bool xMajor = m.x >= m.y && m.x >= m.z;
+    bool yMajor = !xMajor && m.y >= m.z;
+    float sx = r.x >= 0.0 ? 1.0 : -1.0;
+    float sy = r.y >= 0.0 ? 1.0 : -1.0;
+    float sz = r.z >= 0.0 ? 1.0 : -1.0;
+    CubeFace f;
+    f.layer = xMajor ? (r.x >= 0.0 ? 0.0 : 1.0) : yMajor ? (r.y >= 0.0 ? 2.0 : 3.0) : (r.z >= 0.0 ? 4.0 : 5.0);
+    f.sc = xMajor ? vec3(0.0, 0.0, -sx) : yMajor ? vec3(1.0, 0.0, 0.0) : vec3(sz, 0.0, 0.0);
+    f.tc = yMajor ? vec3(0.0, 0.0, sy) : vec3(0.0, -1.0, 0.0);
+    f.ma = xMajor ? vec3(sx, 0.0, 0.0) : yMajor ? vec3(0.0, sy, 0.0) : vec3(0.0, 0.0, sz);
+    return f;
 }
 
 // Shadow test against the VPL's cube map, in the map's own frame. The map stores S = near / ma
 // of the nearest occluder (ma: distance along the face's major axis; 0 where nothing was drawn,
 // shadow.vert), which is affine in the face's coordinates for a plane, so the bilinear blend of
-// the four texels around the receiver's direction (one textureGather; four lookups where they
-// straddle the face's edge) is exactly the depth of a planar occluder along that direction. The
-// receiver is lit when that blend is no nearer than the receiver itself, raised one texel
-// footprint along its normal (which absorbs curvature, facets and shading normals within a
-// texel). There is no depth slack: any slack lets light through an occluder closer to the
-// receiver than it, such as a zero-thickness wall standing on a floor that runs on beneath it
-// into the dark room. There every texel around the receiver's direction sees the wall, or the
-// near side's floor in front of it, so the blend is at least as near as the wall along the
-// receiver's ray and the receiver stays dark however close to the wall it lies.
+// the four texels around the receiver's direction (one textureGather: each face reaches a texel
+// past its edge, so they are always on the face the direction selects) is exactly the depth of
+// a planar occluder along that direction. The receiver is lit when that blend is no nearer than
+// the receiver itself, raised one texel footprint along its normal (which absorbs curvature,
+// facets and shading normals within a texel). There is no depth slack: any slack lets light
+// through an occluder closer to the receiver than it, such as a zero-thickness wall standing on
+// a floor that runs on beneath it into the dark room. There every texel around the receiver's
+// direction sees the wall, or the near side's floor in front of it, so the blend is at least as
+// near as the wall along the receiver's ray and the receiver stays dark however close to the
+// wall it lies.
 float cubeVisibility(GpuVpl v, vec3 x, vec3 n) {
-    float footprint = distance(x, v.position.xyz) * pc.texelAngle;
+    const float res = float(kShadowResolution);
+    const float span = res / (res - 2.0);        // the face's half-width in its coordinates
+    const float texelAngle = 2.0 / (res - 2.0);  // a texel's footprint at unit distance
+    float footprint = distance(x, v.position.xyz) * texelAngle;
     vec3 d = x + n * footprint - v.position.xyz;
     vec3 local = vec3(dot(d, v.tangent.xyz), dot(d, v.bitangent.xyz), dot(d, v.axis.xyz));
-    int face = cubeFace(local);
-    ivec3 a = kFaceAxes[face];
-    vec3 s = kFaceSigns[face];
-    float ma = s.z * local[a.z];
-    vec2 st = vec2(s.x * local[a.x], s.y * local[a.y]) / ma;
-    float res = round(2.0 / pc.texelAngle);
+    CubeFace face = cubeFaceOf(local);
+    float ma = dot(face.ma, local);
+    vec2 st = vec2(dot(face.sc, local), dot(face.tc, local)) / (ma * span);
     vec2 texel = (st * 0.5 + 0.5) * res - 0.5;
-    vec2 corner = floor(texel);
-    vec2 w = texel - corner;  // the bilinear weights within the footprint
-    vec4 stored;              // textureGather's order: (i0, j1), (i1, j1), (i1, j0), (i0, j0)
-    if (all(greaterThanEqual(corner, vec2(0.0))) && all(lessThanEqual(corner, vec2(res - 2.0)))) {
-        stored = textureGather(shadowCubes, vec4(local, float(v.info.y)));
-    } else {
-        const vec2 kGatherOffsets[4] = vec2[](vec2(0, 1), vec2(1, 1), vec2(1, 0), vec2(0, 0));
-        for (int k = 0; k < 4; ++k)
-            stored[k] = storedOnFace(faceDirection(a, s, ((corner + kGatherOffsets[k] + 0.5) / res) * 2.0 - 1.0),
-                                     v.info.y);
-    }
+    vec2 corner = floor(texel);  // within [0, res - 2] for |st| <= 1 / span
+    vec2 w = texel - corner;     // the bilinear weights within the footprint
+    // The gather's centre is the corner texels' shared vertex, so it picks exactly these four,
+    // in its order (i0, j1), (i1, j1), (i1, j0), (i0, j0).
+    vec4 stored = textureGather(shadowMaps, vec3((corner + 1.0) / res, 6.0 * float(v.info.y) + face.layer));
     float occluder = mix(mix(stored.w, stored.z, w.x), mix(stored.x, stored.y, w.x), w.y);
-    if (occluder * ma > pc.nearPlane * (1.0 + 1e-5)) return 0.0;
+    bool behindBlend = occluder * ma > pc.nearPlane * (1.0 + 1e-5);
     // An occluder that ends within a texel of the receiver's ray (a wall that meets another
     // only along a corner line) blends with what lies past its end. A texel that sees something
-    // both in front of the receiver's plane and nearer than the receiver shadows it.
+    // both in front of the receiver's plane and nearer than the receiver shadows it: in front,
+    // when nearer than where the texel's ray meets the plane (planeOffset / toward), or when the
+    // ray never meets it (toward >= 0). The four texels at once, without a loop or a branch.
     vec3 normal = vec3(dot(n, v.tangent.xyz), dot(n, v.bitangent.xyz), dot(n, v.axis.xyz));
+    vec3 faceNormal = vec3(dot(face.sc, normal), dot(face.tc, normal), dot(face.ma, normal));
     float planeOffset = dot(local, normal);  // < 0: the VPL is on the plane's front side
-    const vec2 kOffsets[4] = vec2[](vec2(0, 1), vec2(1, 1), vec2(1, 0), vec2(0, 0));
-    for (int k = 0; k < 4; ++k) {
-        if (stored[k] * ma <= pc.nearPlane) continue;  // no nearer than the receiver
-        vec3 ray = faceDirection(a, s, ((corner + kOffsets[k] + 0.5) / res) * 2.0 - 1.0);
-        float toward = dot(ray, normal);
-        // In front of the plane: nearer than where the texel's ray meets it (planeOffset / toward),
-        // or the ray never meets it (toward >= 0).
-        if (toward >= 0.0 || pc.nearPlane * toward > stored[k] * planeOffset) return 0.0;
-    }
-    return 1.0;
+    vec4 rayS = (((corner.x + vec4(0, 1, 1, 0) + 0.5) / res) * 2.0 - 1.0) * span;
+    vec4 rayT = (((corner.y + vec4(1, 1, 0, 0) + 0.5) / res) * 2.0 - 1.0) * span;
+    vec4 toward = rayS * faceNormal.x + rayT * faceNormal.y + faceNormal.z;
+    bvec4 nearer = greaterThan(stored * ma, vec4(pc.nearPlane));
+    bvec4 inFront = bvec4(uvec4(greaterThanEqual(toward, vec4(0.0))) |
+                          uvec4(greaterThan(pc.nearPlane * toward, stored * planeOffset)));
+    bvec4 shadows = bvec4(uvec4(nearer) & uvec4(inFront));
+    return behindBlend || any(shadows) ? 0.0 : 1.0;
 }
 
 float directionalVisibility(GpuVpl v, vec3 x, vec3 n) {
-    float footprint = 2.0 * pc.mapRadius * pc.texelAngle * 0.5;
+    float footprint = pc.mapRadius * 2.0 / float(kShadowResolution);  // a texel of the map's 2R
     vec3 p = x + n * (1.5 * footprint);
     vec3 c = p - pc.sceneCenter.xyz;
     vec2 uv = vec2(dot(c, v.tangent.xyz), dot(c, v.bitangent.xyz)) / pc.mapRadius * 0.5 + 0.5;
-    float stored = texture(shadowLayers, vec3(uv, float(6u * v.info.y))).r;  // 1 - depth / far
+    float stored = texture(shadowMaps, vec3(uv, float(6u * v.info.y))).r;  // 1 - depth / far
     float depth = dot(p - v.position.xyz, v.axis.xyz) - footprint;
     return stored <= 1.0 - depth * pc.invFar ? 1.0 : 0.0;
 }
@@ -219,13 +215,33 @@ vec3 gltfBrdf(vec3 cdiff, vec3 f0, float alpha, vec3 n, vec3 v, vec3 l) {
 // resolve's filter (resolve.comp) gives each pixel the other classes back from its neighbours.
 // T = 1: every pixel, every VPL, weight 1.
 uint firstVplOfPixel(ivec2 pixel, uint classes) {
-    uint c = uint(pixel.x) % pc.interleave + pc.interleave * (uint(pixel.y) % pc.interleave);
+    uint c = uint(pixel.x) % kInterleave + kInterleave * (uint(pixel.y) % kInterleave);
     return (c + classes - pc.classOffset % classes) % classes;
+}
+
+// The pass's VPL k as vplIrradiance and the visibility tests read it. Only what the record alone
+// knows comes from the buffer (each component read is eight loads): the shadow-map frame is
+// rebuilt from the axis as vpl_setup.comp built it, the shadow slot is k itself, and the kind,
+// the flags and the spot cone are read only when the scene has lights that need them.
+GpuVpl vplAt(uint k) {
+    const bool onlySurface = kHasSurface && !kHasPunctual && !kHasDirectional;
+    const bool onlyDirectional = kHasDirectional && !kHasSurface && !kHasPunctual;
+    GpuVpl v;
+    v.position = vec4(vpls[k].position.xyz, 0.0);
+    v.axis = vec4(vpls[k].axis.xyz, 0.0);
+    vec3 t, b;
+    shadowBasis(v.axis.xyz, t, b);
+    v.tangent = vec4(t, kHasPunctual ? vpls[k].tangent.w : 0.0);
+    v.bitangent = vec4(b, kHasPunctual ? vpls[k].bitangent.w : 0.0);
+    v.power = vec4(vpls[k].power.rgb, 0.0);
+    uint kind = onlySurface ? kSurface : onlyDirectional ? kDirectional : vpls[k].info.x;
+    v.info = uvec4(kind, k, kHasSurface ? vpls[k].info.z : 0u, 0u);
+    return v;
 }
 
 void main() {
     ivec2 pixel = ivec2(gl_FragCoord.xy);
-    const uint classes = pc.interleave * pc.interleave;
+    const uint classes = kInterleave * kInterleave;
     const uint first = firstVplOfPixel(pixel, classes);
     const float weight = float(classes);
     vec4 position = texelFetch(gPosition, pixel, 0);
@@ -244,13 +260,13 @@ void main() {
         vec3 v = normalize(cameras[0].position.xyz - x);
         for (uint k = first; k < pc.vplCount; k += classes) {
             vec3 l;
-            vec3 e = vplIrradiance(vpls[pc.vplBase + k], x, n, l);
+            vec3 e = vplIrradiance(vplAt(k), x, n, l);
             sum += gltfBrdf(rho, specular.rgb, specular.a, ns, v, l) * e;
         }
         writeOutputs(weight * sum, le);
         return;
     }
     vec3 l;
-    for (uint k = first; k < pc.vplCount; k += classes) sum += vplIrradiance(vpls[pc.vplBase + k], x, n, l);
+    for (uint k = first; k < pc.vplCount; k += classes) sum += vplIrradiance(vplAt(k), x, n, l);
     writeOutputs(weight * (rho / kPi * sum), le);
 }

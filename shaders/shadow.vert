@@ -13,10 +13,12 @@ layout(push_constant) uniform Push {
     float mapRadius;
     uint firstSlot;  // the render pass's framebuffer starts at this slot's face 0
     vec4 sceneCenter;
+    float guardScale;  // 1 / the face's half-width: each face one texel wider than 90 degrees
 } pc;
 
 // Cube face f of a map sees local direction r as x = sc, y = tc, w = |ma| (the Vulkan spec's
-// "Cube Map Face Selection" table), so a lookup with the same direction lands on this texel.
+// "Cube Map Face Selection" table), scaled by guardScale so that the face reaches one texel past
+// its edge (cubeFaceSpan, render/shadow_pass.h); shade.frag's lookup inverts both.
 // Axes and signs of (sc, tc, ma) for +X, -X, +Y, -Y, +Z, -Z:
 const ivec3 kFaceAxes[6] = ivec3[](ivec3(2, 1, 0), ivec3(2, 1, 0), ivec3(0, 2, 1), ivec3(0, 2, 1), ivec3(0, 1, 2),
                                    ivec3(0, 1, 2));
@@ -60,5 +62,5 @@ void main() {
     // z / w = near / ma, and nothing is clipped far away. Nearer than the near plane z / w > 1,
     // which the pipeline's depth clamp draws at 1, the nearest depth, instead of clipping it
     // away (which would open a hole in the map toward a wall closer than near).
-    gl_Position = vec4(s.x * r[a.x], s.y * r[a.y], pc.nearPlane, ma);
+    gl_Position = vec4(pc.guardScale * s.x * r[a.x], pc.guardScale * s.y * r[a.y], pc.nearPlane, ma);
 }

@@ -183,9 +183,12 @@ TEST(Singularity, GrazingLightAndViewStayFinite) {
 // rounding. But they count as triangles, and the walk takes its hits from per-triangle records
 // only while its rays per thread reach the triangle count (WalkSurfaces::pay): here the box
 // walks with records and the padded box through walkHitPoint, which round the hit points
-// differently. Measured: relRMSE 2.7e-5 between the two (identical before the records);
-// the tolerance is 4x that, still far below any real effect of a degenerate triangle (a VPL
-// on one, a NaN: 1e-2 and more) and the estimator's own noise (~0.2).
+// differently, and a shadow test that is a near tie (a receiver at a concave edge, where the
+// slack-free lookup decides by a texel) can go either way for one VPL in a pixel. Measured: one
+// pixel of 1024 differs, by one VPL's share (1.3 % of it), which is relRMSE 3.3e-4; every other
+// pixel agrees to 1e-6. So: at most 2 pixels apart by more than 1e-5 relative, relRMSE <= 1e-3,
+// still far below any real effect of a degenerate triangle (a VPL on one, a NaN: 1e-2 and more
+// over many pixels) and the estimator's own noise (~0.2).
 TEST(DegenerateGeometry, ZeroAreaTrianglesChangeNothing) {
     RenderSettings s = small(32, 64);
     Image base = renderOrFail(cornellBox(), s);
@@ -200,7 +203,11 @@ TEST(DegenerateGeometry, ZeroAreaTrianglesChangeNothing) {
     }
     ASSERT_TRUE(validateScene(scene).ok());
     Image image = renderOrFail(scene, s);
-    EXPECT_LE(relRmse(image, base), 1e-4);
+    EXPECT_LE(relRmse(image, base), 1e-3);
+    int apart = 0;
+    for (size_t i = 0; i < image.rgba.size(); ++i)
+        apart += std::fabs(image.rgba[i] - base.rgba[i]) > 1e-5f * (std::fabs(base.rgba[i]) + 1e-3f);
+    EXPECT_LE(apart, 2 * 4) << "channels of more than two pixels differ";
 }
 
 // Every vertex duplicated (no index shared between triangles) versus shared vertices.

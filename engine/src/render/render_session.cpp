@@ -116,27 +116,39 @@ LightKinds lightKindsOf(const std::vector<Vpl>& vpls) {
 // 4096 keeps the error under the 1e-4 issue 4 asks for; the batch grows past --batch to get there.
 constexpr uint64_t kMaxPassesForAccuracy = 4096;
 
+// The dynamic-offset alignment of a pass's window of VPL records, which the shadow pass reads as
+// a storage buffer and the shading pass as a uniform block.
+VkDeviceSize recordWindowAlignment(const VulkanContext& ctx) {
+    const VkPhysicalDeviceLimits& limits = ctx.properties().limits;
+    return std::max<VkDeviceSize>({1, limits.minStorageBufferOffsetAlignment, limits.minUniformBufferOffsetAlignment});
+}
+
+// Records from one pass's start to the next: at least the batch, rounded so that the byte
+// offset of every pass meets the alignment.
+uint32_t passStrideFor(uint32_t batch, const VulkanContext& ctx) {
+    const VkDeviceSize align = recordWindowAlignment(ctx);
+    uint32_t stride = batch;
+    while ((VkDeviceSize(stride) * sizeof(GpuVpl)) % align) ++stride;
+    return stride;
+}
+
 // Shadow maps held at once: as many VPLs per pass as asked (more, when that would take more than
-// kMaxPassesForAccuracy passes), within the device's layer limit and 512 MiB of depth; fewer when
-// there are few VPLs, so that there are at least kMinPasses passes.
+// kMaxPassesForAccuracy passes), within the device's layer limit, 512 MiB of depth and the
+// uniform block the shading pass reads a pass's records from; fewer when there are few VPLs,
+// so that there are at least kMinPasses passes.
 uint32_t batchSizeFor(const RenderSettings& s, const VulkanContext& ctx, size_t vplCount) {
     uint64_t byMemory = std::max<uint64_t>(1, (512ull << 20) / shadowSlotBytes(s.shadowResolution));
     // A batch's cube array, and a framebuffer over as many of its cubes as one render pass holds.
     const VkPhysicalDeviceLimits& limits = ctx.properties().limits;
     uint64_t byLayers = std::max<uint32_t>(1, std::min(limits.maxImageArrayLayers, limits.maxFramebufferLayers) / 6);
+    uint64_t byUniforms = std::max<uint64_t>(1, limits.maxUniformBufferRange / sizeof(GpuVpl));
+    while (byUniforms > 1 &&
+           VkDeviceSize(passStrideFor(uint32_t(byUniforms), ctx)) * sizeof(GpuVpl) > limits.maxUniformBufferRange)
+        --byUniforms;
     uint64_t byPasses = std::max<uint64_t>(1, (vplCount + kMinPasses - 1) / kMinPasses);
     uint64_t byAccuracy = (vplCount + kMaxPassesForAccuracy - 1) / kMaxPassesForAccuracy;
     uint64_t wanted = std::max<uint64_t>(s.vplsPerBatch, byAccuracy);
-    return uint32_t(std::min({wanted, byMemory, byLayers, byPasses}));
-}
-
-// Records from one pass's start to the next: at least the batch, rounded so that the byte
-// offset of every pass meets the device's dynamic storage-buffer offset alignment.
-uint32_t passStrideFor(uint32_t batch, const VulkanContext& ctx) {
-    VkDeviceSize align = std::max<VkDeviceSize>(1, ctx.properties().limits.minStorageBufferOffsetAlignment);
-    uint32_t stride = batch;
-    while ((VkDeviceSize(stride) * sizeof(GpuVpl)) % align) ++stride;
-    return stride;
+    return uint32_t(std::min({wanted, byMemory, byLayers, byUniforms, byPasses}));
 }
 
 void describeWalk(const SceneGeometry& geometry, const LightSampler& lights, const WalkResult& walk,
@@ -358,7 +370,8 @@ Status RenderSession::Impl::createPasses(const std::vector<Vpl>& allVpls, const 
     if (!gp) return gp.status();
     gbuffer = std::move(*gp);
     auto sh = ShadingPass::create(*ctx, settings.width, settings.height, *gbuffer, *shadow, vplSetup->records(),
-                                  passBytes, kinds, cameraBuffer.handle(), cameraBuffer.size());
+                                  passBytes, kinds, cameraBuffer.handle(), cameraBuffer.size(),
+                                  settings.interleave);
     if (!sh) return sh.status();
     shading = std::move(*sh);
     auto rs = ResolvePass::create(*ctx, shading->accumulation(), shading->emission(), *gbuffer, settings.interleave);
@@ -376,7 +389,6 @@ Status RenderSession::Impl::createPasses(const std::vector<Vpl>& allVpls, const 
     IRAD_VK_TRY(vkCreateQueryPool(ctx->device(), &qpInfo, nullptr, &queryPool));
 
     push.emissionWeight = 1.0f / float(totalPasses);
-    push.texelAngle = 2.0f / float(settings.shadowResolution);
     push.invFar = frame.invFar;
     push.nearPlane = frame.nearPlane;
     const bool geometryClamp = settings.clamp > 0 && settings.clampKind == ClampKind::GeometryTerm;
@@ -388,7 +400,6 @@ Status RenderSession::Impl::createPasses(const std::vector<Vpl>& allVpls, const 
     if (!std::isfinite(push.minDistance2)) push.minDistance2 = 0;  // beyond float range: off, and the log says so
     push.mapRadius = geometry->radius();
     push.sceneCenter = glm::vec4(geometry->center(), 0);
-    push.interleave = settings.interleave;
 
     int faces = 0;
     for (const Vpl& v : vpls) faces += shadowFacesOf(v);

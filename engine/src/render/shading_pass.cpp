@@ -8,7 +8,8 @@ namespace irad {
 Result<std::unique_ptr<ShadingPass>> ShadingPass::create(const VulkanContext& ctx, uint32_t width, uint32_t height,
                                                          const GBufferPass& gbuffer, const ShadowPass& shadows,
                                                          VkBuffer vpls, VkDeviceSize passBytes, LightKinds kinds,
-                                                         VkBuffer cameras, VkDeviceSize camerasSize) {
+                                                         VkBuffer cameras, VkDeviceSize camerasSize,
+                                                         uint32_t interleave) {
     std::unique_ptr<ShadingPass> pass(new ShadingPass());
     pass->width_ = width;
     pass->height_ = height;
@@ -47,9 +48,9 @@ Result<std::unique_ptr<ShadingPass>> ShadingPass::create(const VulkanContext& ct
     pass->framebuffer_ = OwnedFramebuffer(ctx.device(), framebuffer);
 
     std::vector<BindingDesc> bindings;
-    for (uint32_t b = 0; b < 6; ++b)
+    for (uint32_t b = 0; b < 5; ++b)
         bindings.push_back({b, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT});
-    bindings.push_back({6, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC, VK_SHADER_STAGE_FRAGMENT_BIT});
+    bindings.push_back({6, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, VK_SHADER_STAGE_FRAGMENT_BIT});
     // The glTF BRDF's inputs; bound (to stand-ins) in the diffuse variant too, which never reads them.
     bindings.push_back({7, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT});
     bindings.push_back({8, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT});
@@ -65,9 +66,13 @@ Result<std::unique_ptr<ShadingPass>> ShadingPass::create(const VulkanContext& ct
     if (!vs) return vs.status();
     if (!fs) return fs.status();
     const bool specular = gbuffer.specular();
-    VkBool32 constants[4] = {kinds.surface, kinds.punctual, kinds.directional, specular};
-    VkSpecializationMapEntry entries[4] = {{0, 0, 4}, {1, 4, 4}, {2, 8, 4}, {3, 12, 4}};
-    VkSpecializationInfo specialization{4, entries, sizeof(constants), constants};
+    // Then the size of the uniform block of the pass's VPL records, the interleave tile side and
+    // the shadow maps' resolution.
+    uint32_t constants[7] = {kinds.surface, kinds.punctual, kinds.directional, specular,
+                             uint32_t(passBytes / sizeof(GpuVpl)), interleave, shadows.resolution()};
+    VkSpecializationMapEntry entries[7] = {{0, 0, 4},  {1, 4, 4},  {2, 8, 4}, {3, 12, 4},
+                                           {4, 16, 4}, {5, 20, 4}, {6, 24, 4}};
+    VkSpecializationInfo specialization{7, entries, sizeof(constants), constants};
     GraphicsPipelineDesc pd;
     pd.vertex = vs->get();
     pd.fragment = fs->get();
@@ -81,21 +86,20 @@ Result<std::unique_ptr<ShadingPass>> ShadingPass::create(const VulkanContext& ct
     pass->pipeline_ = std::move(*pipeline);
 
     auto set = createDescriptorSet(ctx, pass->setLayout_.get(),
-                                   {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 7},
-                                    {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC, 1},
+                                   {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 6},
+                                    {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, 1},
                                     {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1}});
     if (!set) return set.status();
     pass->set_ = std::move(*set);
     const VkDescriptorSet ds = pass->set_.set;
-    VkDescriptorImageInfo images[6];
+    VkDescriptorImageInfo images[5];
     for (int i = 0; i < 4; ++i) images[i] = {sampler, gbuffer.target(i), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    images[4] = {sampler, shadows.cubeArrayView(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    images[5] = {sampler, shadows.layerArrayView(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    images[4] = {sampler, shadows.layerArrayView(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     VkDescriptorBufferInfo buffer{vpls, 0, passBytes};
     VkDescriptorImageInfo specularImage{sampler, gbuffer.target(specular ? 4 : 2), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     VkDescriptorBufferInfo cameraBuffer{cameras, 0, camerasSize};
-    writeImageDescriptors(ctx, ds, 0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, images, 6);
-    writeBufferDescriptors(ctx, ds, 6, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC, &buffer, 1);
+    writeImageDescriptors(ctx, ds, 0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, images, 5);
+    writeBufferDescriptors(ctx, ds, 6, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, &buffer, 1);
     writeImageDescriptors(ctx, ds, 7, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &specularImage, 1);
     writeBufferDescriptors(ctx, ds, 8, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &cameraBuffer, 1);
     return pass;

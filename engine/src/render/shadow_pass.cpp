@@ -11,6 +11,7 @@ struct ShadowPush {
     float nearPlane, invFar, mapRadius;
     uint32_t firstSlot;  // of the render pass: its framebuffer's layer 0
     glm::vec4 sceneCenter;
+    float guardScale;    // shadow.vert: a cube face spans cubeFaceSpan(resolution) in its coordinates
 };
 
 namespace {
@@ -53,14 +54,10 @@ Result<std::unique_ptr<ShadowPass>> ShadowPass::create(const VulkanContext& ctx,
     desc.width = desc.height = resolution;
     desc.layers = 6 * slots;
     desc.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
-    desc.cubeCompatible = true;
     desc.aspect = VK_IMAGE_ASPECT_DEPTH_BIT;
     auto depth = GpuImage::create(ctx, desc);
     if (!depth) return depth.status();
     pass->depth_ = std::move(*depth);
-    auto cube = pass->depth_.addView(VK_IMAGE_VIEW_TYPE_CUBE_ARRAY);
-    if (!cube) return cube.status();
-    pass->cubeView_ = *cube;
 
     auto rp = createRenderPass(ctx, {}, VK_FORMAT_D32_SFLOAT, VK_IMAGE_LAYOUT_UNDEFINED,
                                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
@@ -138,7 +135,7 @@ void ShadowPass::record(VkCommandBuffer cmd, const GpuScene& scene, uint32_t vpl
         vkCmdBeginRenderPass(cmd, &begin, VK_SUBPASS_CONTENTS_INLINE);
         for (const Draw& d : scene.draws()) {
             ShadowPush push{d.model, frame.nearPlane, frame.invFar, frame.sceneRadius, first,
-                            glm::vec4(frame.sceneCenter, 0)};
+                            glm::vec4(frame.sceneCenter, 0), 1.0f / cubeFaceSpan(resolution_)};
             vkCmdPushConstants(cmd, layout_.get(), VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(push), &push);
             VkDeviceSize offset = 0;
             vkCmdBindVertexBuffers(cmd, 0, 1, &d.vertices, &offset);

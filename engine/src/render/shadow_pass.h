@@ -28,7 +28,7 @@ public:
     void record(VkCommandBuffer cmd, const GpuScene& scene, uint32_t vplOffset, uint32_t vplCount,
                 const ShadowFrame& frame) const;
 
-    VkImageView cubeArrayView() const { return cubeView_; }
+    // Every face of every slot, layer 6 slot + face (shade.frag picks the face itself).
     VkImageView layerArrayView() const { return depth_.view(); }
     uint32_t resolution() const { return resolution_; }
 
@@ -36,7 +36,6 @@ private:
     ShadowPass() = default;
     uint32_t resolution_ = 0;
     GpuImage depth_;
-    VkImageView cubeView_ = VK_NULL_HANDLE;  // owned by depth_
     OwnedRenderPass renderPass_;
     uint32_t slotsPerRenderPass_ = 1;
     std::vector<OwnedImageView> views_;  // the layers of each render pass's slots
@@ -55,5 +54,11 @@ inline uint32_t shadowSlotsPerRenderPass(size_t drawCount) { return uint32_t((dr
 
 // Bytes one slot takes, to size batches against memory.
 inline uint64_t shadowSlotBytes(uint32_t resolution) { return 6ull * resolution * resolution * 4; }
+
+// A cube face's half-width in its own coordinates (sc / ma, tc / ma): one texel wider on every
+// side than the 90 degrees a cube needs, so that the 2 x 2 texels around any direction lie on
+// the face that direction selects and one textureGather fetches them (shade.frag), with no
+// lookups across the face's edge. The face's resolution - 2 inner texels span [-1, 1].
+inline float cubeFaceSpan(uint32_t resolution) { return float(resolution) / float(resolution - 2); }
 
 }  // namespace irad
