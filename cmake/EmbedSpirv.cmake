@@ -1,7 +1,8 @@
 # irad_embed_spirv(TARGET <name> SHADERS <files...>)
 # Compiles each GLSL file to SPIR-V with glslangValidator at build time and writes a header
 # <file-stem>_<stage>.spv.h holding `static const uint32_t <stem>_<stage>[]`, so the library
-# carries its shaders and finds no files at run time.
+# carries its shaders and finds no files at run time. glslang's depfile lists every file a
+# shader includes, so editing an included file rebuilds exactly the shaders that include it.
 function(irad_embed_spirv)
   cmake_parse_arguments(ARG "" "TARGET" "SHADERS" ${ARGN})
   set(out_dir ${CMAKE_CURRENT_BINARY_DIR}/include/irad_shaders)
@@ -14,9 +15,10 @@ function(irad_embed_spirv)
     add_custom_command(
       OUTPUT ${header}
       COMMAND ${IRAD_GLSLANG_VALIDATOR} --quiet --target-env vulkan1.2 -V
-              -I${CMAKE_CURRENT_SOURCE_DIR} --vn ${var} -o ${header}
+              -I${CMAKE_CURRENT_SOURCE_DIR} --vn ${var} -o ${header} --depfile ${header}.d
               ${CMAKE_CURRENT_SOURCE_DIR}/${src}
-      DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${src} ${CMAKE_CURRENT_SOURCE_DIR}/common.glsl
+      DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${src}
+      DEPFILE ${header}.d
       COMMENT "SPIR-V ${name}"
       VERBATIM)
     list(APPEND headers ${header})
