@@ -1,5 +1,5 @@
 // The G-buffer: what the camera sees through this pass's jittered pixel centre. Both faces
-// reflect; only the front face (or a double-sided material) emits (SPEC §1).
+// reflect; only the front face (or a double-sided material) emits (conventions.md §1).
 #include "common.glsl"
 
 layout(std430, set = 0, binding = 1) readonly buffer Materials { MaterialData materials[]; };

@@ -6,7 +6,7 @@
 layout(constant_id = 0) const bool kHasSurface = true;
 layout(constant_id = 1) const bool kHasPunctual = false;     // point and spot lights
 layout(constant_id = 2) const bool kHasDirectional = false;
-// The receivers' BRDF: false, SPEC §1's Lambertian rho/pi; true, glTF's metallic-roughness BRDF
+// The receivers' BRDF: false, the Lambertian rho/pi of conventions.md §1; true, glTF's metallic-roughness BRDF
 // (render/brdf.h), which reads the G-buffer's fifth target and the camera position.
 layout(constant_id = 3) const bool kSpecular = false;
 // Records in a pass's window of the VPL buffer (the size of the uniform block below).
@@ -143,7 +143,7 @@ float spotFalloff(float cosAngle, float cosInner, float cosOuter) {
     return a * a;
 }
 
-// The part of SPEC §2's contribution after f_x: power * G * V; l: the unit direction to the
+// The part of the contribution (conventions.md §2) after f_x: power * G * V; l: the unit direction to the
 // light (0 where the contribution is 0).
 vec3 vplIrradiance(GpuVpl v, vec3 x, vec3 n, out vec3 l) {
     uint kind = v.info.x;

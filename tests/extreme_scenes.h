@@ -1,4 +1,4 @@
-// Small scenes built in code for the extremes tests (issue 4): closed boxes, floors under
+// Small scenes built in code for the extremes tests: closed boxes, floors under
 // directional lights, scaled and mirrored copies of a scene. Each is a few triangles, so that
 // shadow maps (bound by lavapipe's geometry stage) stay cheap.
 #pragma once

@@ -110,7 +110,7 @@ TEST(CompareCli, KnownFiguresOnSyntheticImages) {
     std::remove(err.c_str());
     CommandResult r = irad("compare " + img + " " + ref + " --error-image " + err);
     ASSERT_EQ(r.exitCode, 0) << r.output;
-    ASSERT_EQ(r.output.rfind("relRMSE ", 0), 0u) << r.output;  // SPEC section 4: the first line
+    ASSERT_EQ(r.output.rfind("relRMSE ", 0), 0u) << r.output;  // conventions.md §4: the first line
     auto m = parseCompare(r.output);
     // 63 pixels off by 0.2, one by 1.0, in every channel.
     double mse = (63 * 0.04 + 1.0) / 64;

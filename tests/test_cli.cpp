@@ -1,4 +1,4 @@
-// The sample executable's contract (SPEC §4): exit codes, one-line errors naming the file and
+// The sample executable's contract (conventions.md §4): exit codes, one-line errors naming the file and
 // the problem, no partial output on failure, --help everywhere.
 #include <gtest/gtest.h>
 

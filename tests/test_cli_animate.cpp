@@ -1,4 +1,4 @@
-// `irad animate` (issue 6): the frames it writes, a static scene in animate mode against
+// `irad animate`: the frames it writes, a static scene in animate mode against
 // `irad render` with the same number of paths, and its errors; `irad reference --time`.
 #include <gtest/gtest.h>
 

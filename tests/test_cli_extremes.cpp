@@ -1,4 +1,4 @@
-// Issue 4, settings at the extremes through the command line: 1 x 1 and very wide images,
+// Settings at the extremes through the command line: 1 x 1 and very wide images,
 // shadow maps of 16 and 4096 texels, and absurd values, which must be clear errors (one line
 // "irad: ...", exit 2 for usage errors, 1 for failures), never crashes, hangs or partial files.
 // (8192 x 8192 is in tests/extremes/large_renders.sh: ~1 GiB per RGBA32F target on lavapipe.)

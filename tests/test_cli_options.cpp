@@ -1,7 +1,7 @@
-// The render and reference options of issues 7 and 9 on the command line: --brdf,
+// The render and reference options on the command line: --brdf,
 // --clamp-kind, --compensate, --vpl-placement and builtin:door. The engine's side of each is
 // tested in test_brdf/test_specular, test_clamp_compensation and test_placement; these check
-// that the CLI passes them through, says what it did, and rejects bad values (SPEC §4).
+// that the CLI passes them through, says what it did, and rejects bad values (conventions.md §4).
 #include <gtest/gtest.h>
 
 #include <cstdio>

@@ -1,5 +1,5 @@
-// Issue 4, energy at the extremes: rho-bar -> 1 and rho-bar = 0 (the walk terminates, makes
-// exactly the VPLs SPEC §2 predicts, and the image carries the truncated Neumann series of the
+// Energy at the extremes: rho-bar -> 1 and rho-bar = 0 (the walk terminates, makes
+// exactly the VPLs conventions.md §2 predicts, and the image carries the truncated Neumann series of the
 // levels made), N = 1, and many VPLs (float32 accumulation).
 //
 // The closed scenes are furnaces: inside a closed enclosure of uniform albedo rho and emission
@@ -18,7 +18,7 @@ using namespace irad::test;
 
 namespace {
 
-// SPEC §2 transcribed, independently of lights/vpl_schedule.cpp: N_j = floor(rho^j N) with
+// conventions.md §2 transcribed, independently of lights/vpl_schedule.cpp: N_j = floor(rho^j N) with
 // `Start` multiplied and never rounded, rho-bar clamped below 1 - 1e-4, and the series stopped
 // before the level that would take it past the VPL budget (default 10 N).
 struct Prediction {

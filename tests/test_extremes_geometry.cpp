@@ -1,4 +1,4 @@
-// Issue 4, geometry at the extremes: scene scale, singular VPL-receiver configurations,
+// Geometry at the extremes: scene scale, singular VPL-receiver configurations,
 // degenerate meshes (zero-area triangles, duplicate vertices, non-finite data, missing and
 // non-unit normals, huge index counts) and mirrored instance transforms.
 #include <gtest/gtest.h>

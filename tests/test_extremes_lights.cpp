@@ -1,4 +1,4 @@
-// Issue 4, lights at the extremes: emission 1e-6 and 1e6 (the image scales linearly), zero-area
+// Lights at the extremes: emission 1e-6 and 1e6 (the image scales linearly), zero-area
 // emitters and scenes without light (clear errors), a light shut in a closed box (a black
 // image, by documented choice), lights behind the camera.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Issue 4's full-size runs, too long for the default ctest (minutes on lavapipe): skipped
+// The full-size extremes runs, too long for the default ctest (minutes on lavapipe): skipped
 // unless IRAD_LONG_TESTS=1. tests/extremes/large_renders.sh runs them (and the 8192 x 8192
 // render) and prints what they measure; the CI-sized versions are in test_extremes_energy.cpp.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Issue 4: malformed glTF at the numeric extremes (non-finite data from the binary buffer,
+// Malformed glTF at the numeric extremes (non-finite data from the binary buffer,
 // JSON numbers past float's range), each with the message it must produce. tests/test_gltf.cpp
 // holds the main corpus; these files are written by tests/gltf/make_corpus.py too. Inputs the
 // libFuzzer target (tests/fuzz/run_fuzz.sh) makes crash belong here, as fuzz_<what>.gltf with

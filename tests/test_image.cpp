@@ -1,4 +1,4 @@
-// Image files (EXR, PNG), the sRGB transfer function and the error figures of SPEC §3.
+// Image files (EXR, PNG), the sRGB transfer function and the error figures of conventions.md §3.
 #include <cmath>
 #include <cstdint>
 #include <cstring>

@@ -1,4 +1,4 @@
-// VPL placement (issue 9, walk/vpl_placement.h): light placement is the plain walk, exactly;
+// VPL placement (walk/vpl_placement.h): light placement is the plain walk, exactly;
 // the resampling keeps every candidate with probability q_i and weight 1 / q_i, exactly; view
 // and prune placement are unbiased: their VPLs' image mean matches the path tracer's.
 //
@@ -130,7 +130,7 @@ double imageMean(const Image& image) {
 // maxDepth): at N = 1024 the walk's own schedule would stop near 19 levels, and in the door
 // scene, whose visible room is lit by light that has already bounced several times, the light
 // beyond 18 reflections is 0.9 % of the image (measured: renderReference at maxDepth 18 against
-// unbounded) -- a property of Keller's schedule (SPEC §2), not of the placement.
+// unbounded) -- a property of Keller's schedule (conventions.md §2), not of the placement.
 constexpr int kBounces = 12;
 
 struct StoredReference {

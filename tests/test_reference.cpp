@@ -1,4 +1,4 @@
-// The CPU reference path tracer (SPEC §3) against closed-form radiance: the furnace sphere,
+// The CPU reference path tracer (conventions.md §3) against closed-form radiance: the furnace sphere,
 // the point light at the centre of a sphere, a floor under a directional and a spot light,
 // and the Cornell box's light seen directly; plus determinism across seeds and thread counts.
 //

@@ -1,4 +1,4 @@
-// The samplers of SPEC §2: exact radical inverses, the prime table, Halton and Hammersley
+// The samplers of conventions.md §2: exact radical inverses, the prime table, Halton and Hammersley
 // coordinates, the stratification that scrambling must keep, and the statistics of the PCG32
 // baseline.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Specular receivers (issue 7): what RenderSettings::brdf builds, that the diffuse path is
+// Specular receivers: what RenderSettings::brdf builds, that the diffuse path is
 // untouched by it, and irad against the reference path tracer on a glossy Cornell box, the
 // reference modelling exactly the same thing (glTF BRDF at the camera-visible surface, the
 // diffuse walk beyond it).

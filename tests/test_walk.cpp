@@ -136,7 +136,7 @@ TEST(QuasiRandomWalk, DeterministicAcrossThreadCounts) {
     }
 }
 
-// Keller's walk one path at a time, as the definition reads (SPEC §2): the chunked, packet-traced
+// Keller's walk one path at a time, as the definition reads (conventions.md §2): the chunked, packet-traced
 // walk must leave the same VPLs, level by level and path by path.
 std::vector<Vpl> pathByPathWalk(const WalkFixture& f, const WalkSettings& ws, const WalkSchedule& schedule) {
     const auto& nj = schedule.pathsAtLevel;

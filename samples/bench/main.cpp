@@ -553,7 +553,7 @@ void printSummary(const std::string& loadStart, const std::string& device) {
          "ts = GPU timestamps as RenderStats records them\n";
 
     const std::string session = "irad/session/cornell/512/paths:" + std::to_string(kPathSweep[2]);
-    // The floor's cheapest maps: 5 faces, a render pass per cube (irad's way since issue 8).
+    // The floor's cheapest maps: 5 faces, a render pass per cube (as irad renders them).
     const std::string fs = "floor/shadow/cornell/percube/faces:5", fl = "floor/light/cornell/512/lights:32",
                       fg = "floor/gbuffer/cornell/512";
     auto floorShadow = [&](const char* m) { return get(fs, std::string(m) + "/cube"); };

@@ -78,7 +78,7 @@ double loadAverage() {
     return v;
 }
 
-// The box filter of SPEC section 1 makes this exact: a pixel of the smaller image is the mean of
+// The box filter of conventions.md §1 makes this exact: a pixel of the smaller image is the mean of
 // the d x d pixels it covers.
 Image downsample(const Image& image, uint32_t d) {
     Image out(image.width / d, image.height / d);

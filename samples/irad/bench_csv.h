@@ -20,7 +20,7 @@
 //   walk_s, shadow_s, shading_s, resolve_s   RenderStats phases in seconds (0 for the path tracer)
 //   total_s          wall time of the whole render (Renderer::render / renderReference), seconds
 //   relRMSE, relRMSE_lit, relMSE, mean_ratio_{r,g,b}, mean_ratio_lit_{r,g,b}
-//                    SPEC section 3 against the converged reference
+//                    conventions.md §3 against the converged reference
 //   relRMSE_lit_vs_base   one-factor rows only: relRMSE_lit of this image against the base
 //                    settings' image at the same N (box-filtered down for size rows): the change
 //                    this factor alone makes, free of the reference's noise

@@ -14,7 +14,7 @@ const char* kMainUsage =
     "usage: irad <command> [options]\n"
     "  render     instant radiosity render of a glTF scene (or the built-in Cornell box)\n"
     "  reference  converged CPU path-traced reference of the same scene\n"
-    "  compare    error of an image against a reference (SPEC section 3)\n"
+    "  compare    error of an image against a reference (conventions.md §3)\n"
     "  bench      speed versus accuracy: sweep the settings, measure, plot, pick a target error\n"
     "  animate    frames of an animated scene over time (Keller's dynamic instant radiosity)\n"
     "  merge      sum the parts of a sharded render (render --shard k/K) into its image\n"

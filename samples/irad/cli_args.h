@@ -1,4 +1,4 @@
-// Command-line parsing for the irad sample executable (SPEC §4). Parsing never exits: it
+// Command-line parsing for the irad sample executable (conventions.md §4). Parsing never exits: it
 // returns the options or a one-line reason.
 #pragma once
 

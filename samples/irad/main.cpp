@@ -1,4 +1,4 @@
-// irad: the sample executable, a thin user of the engine's public API (SPEC §4).
+// irad: the sample executable, a thin user of the engine's public API (conventions.md §4).
 #include <chrono>
 #include <cstdio>
 #include <exception>

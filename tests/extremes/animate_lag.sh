@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 6's measurement of `irad animate` on builtin:animated-cornell-box, too long for CI:
+# The measurement of `irad animate` on builtin:animated-cornell-box, too long for CI:
 # per-frame time, VPLs replaced per frame, each frame's error against a path-traced reference
 # of the scene at that frame's time, and the lag after a change.
 #

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 4's full-size extremes, too long for CI: 10^6 VPLs (float32 accumulation against the
+# The full-size extremes, too long for CI: 10^6 VPLs (float32 accumulation against the
 # analytic value), 1.5 10^6 VPLs (past lavapipe's 128 MiB storage-buffer range), and an
 # 8192 x 8192 render of the Cornell box (time and peak memory). Prints MEASURED lines.
 #

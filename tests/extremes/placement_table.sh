@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 9's measurement: light, view and prune VPL placement against the converged reference,
+# The placement measurement: light, view and prune VPL placement against the converged reference,
 # for the built-in Cornell box and door scene, over a series of path counts, so that rows of
 # equal wall time can be read off. Prints one markdown row per render:
 #   | scene | placement | N | VPLs | render s | relRMSE_lit | lit mean ratio (R G B) |

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 8's time-to-error figure: the built-in Cornell box at 512², process start to EXR
+# The time-to-error figure: the built-in Cornell box at 512², process start to EXR
 # (`irad render`, wall clock of the whole process), over a series of path counts, against the
 # converged reference (2048 spp, cached by `irad reference`: ~15 min on 2 idle cores the first
 # time). Prints one markdown row per N; the first row reaching relRMSE_lit <= 0.10 is the figure.

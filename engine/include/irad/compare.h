@@ -1,4 +1,4 @@
-// Error of an image against a reference, as SPEC §3 defines the figures.
+// Error of an image against a reference, as conventions.md §3 defines the figures.
 #pragma once
 
 #include <array>

@@ -8,7 +8,7 @@
 //      the top-level BVH over the instances is rebuilt) and the GPU scene takes the new
 //      transforms (push constants; nothing is uploaded again);
 //   3. one generation of M = pathsPerFrame paths is traced in that state, every path making
-//      exactly l_max = ceil(-log N / log rho-bar) reflections (N = M H, SPEC §2), its VPLs
+//      exactly l_max = ceil(-log N / log rho-bar) reflections (N = M H, conventions.md §2), its VPLs
 //      normalised by 1/M, so the generation alone estimates the whole image;
 //   4. only that generation's VPLs are rendered (shadow maps, shading, resolve) into an RGBA32F
 //      frame image of the scene at t;

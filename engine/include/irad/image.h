@@ -1,5 +1,5 @@
 // Float images and their files. An Image holds linear RGBA, row-major, top row first; RGB is
-// radiance, A is the fraction of the pixel covered by geometry (SPEC §1).
+// radiance, A is the fraction of the pixel covered by geometry (conventions.md §1).
 #pragma once
 
 #include <cstdint>

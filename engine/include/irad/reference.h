@@ -1,8 +1,8 @@
-// The CPU reference of SPEC §3: an unbiased path tracer (Embree) that renders the same scene
+// The CPU reference of conventions.md §3: an unbiased path tracer (Embree) that renders the same scene
 // under the same conventions as the instant radiosity renderer, so that its converged image is
 // what `irad compare` measures against.
 //
-// Conventions (SPEC §1), shared with the renderer:
+// Conventions (conventions.md §1), shared with the renderer:
 // - Lambertian f = rho / pi, rho the material's diffuse albedo at the hit's TEXCOORD_0. Both
 //   faces reflect, with the normals turned to the side the light arrives from; the side is
 //   decided by the geometric normal, the cosine taken with the interpolated shading normal.

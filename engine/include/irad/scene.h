@@ -1,5 +1,5 @@
 // The scene description irad renders: plain data a host builds in memory, or that the glTF
-// loader and the built-in scenes fill in. Conventions follow SPEC §1 (glTF 2.0 semantics):
+// loader and the built-in scenes fill in. Conventions follow conventions.md §1 (glTF 2.0 semantics):
 // metres are not assumed, colours are linear RGB radiometric values, emission is radiance
 // leaving the front (counter-clockwise) face, punctual intensities are W/sr.
 #pragma once
@@ -116,7 +116,7 @@ struct Scene {
     std::vector<Material> materials;
     std::vector<TextureImage> images;
     std::vector<Light> lights;
-    std::vector<Camera> cameras;  // empty: frame the bounding box along -Z (SPEC §1)
+    std::vector<Camera> cameras;  // empty: frame the bounding box along -Z (conventions.md §1)
     std::string source;  // file name or built-in scene name, used in messages
     // Keyframe animation (irad/animation.h): the node hierarchy that places instances, lights
     // and cameras, and the channels that move the nodes. Both empty for a static scene; the

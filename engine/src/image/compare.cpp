@@ -1,4 +1,4 @@
-// Error figures of SPEC §3. All sums are in double: a 512x512 image has 786k terms, and float
+// Error figures of conventions.md §3. All sums are in double: a 512x512 image has 786k terms, and float
 // sums of that many values lose the digits that separate two good renders.
 #include "irad/compare.h"
 
@@ -75,7 +75,7 @@ float largestChannel(const float* pixel) { return std::max({pixel[0], pixel[1], 
 
 // 4x the 95th percentile of the per-pixel largest channel. The percentile is the nearest-rank
 // one: the smallest value that at least 95% of the pixels do not exceed. Pixels brighter than
-// this are directly seen emitters (SPEC §3).
+// this are directly seen emitters (conventions.md §3).
 float litThreshold(const Image& reference) {
     std::vector<float> maxima(pixelCount(reference));
     for (size_t p = 0; p < maxima.size(); ++p) maxima[p] = largestChannel(&reference.rgba[p * 4]);

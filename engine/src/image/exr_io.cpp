@@ -1,4 +1,4 @@
-// OpenEXR files: RGBA 32-bit float out (SPEC §1), any scanline or tiled RGB(A) file in.
+// OpenEXR files: RGBA 32-bit float out (conventions.md §1), any scanline or tiled RGB(A) file in.
 // OpenEXR reports errors by throwing; every call into it sits inside a try block so that
 // irad's API stays exception-free (result.h).
 #include <cerrno>

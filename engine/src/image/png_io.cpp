@@ -1,4 +1,4 @@
-// 8-bit sRGB PNG previews (SPEC §1): RGB only, since a preview is shown opaque; the EXR beside
+// 8-bit sRGB PNG previews (conventions.md §1): RGB only, since a preview is shown opaque; the EXR beside
 // it keeps the coverage in A.
 #include <cerrno>
 #include <cmath>

@@ -1,5 +1,5 @@
 // The sRGB transfer function (IEC 61966-2-1): encoding for PNG previews, decoding for 8-bit
-// textures (SPEC §1: base colour and emission textures are sRGB-decoded).
+// textures (conventions.md §1: base colour and emission textures are sRGB-decoded).
 #pragma once
 
 #include <array>

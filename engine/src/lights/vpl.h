@@ -1,5 +1,5 @@
 // A virtual point light: what the walk leaves on a surface (or a punctual light itself), with
-// the power that SPEC §2 defines: its contribution to a receiver x is
+// the power that conventions.md §2 defines: its contribution to a receiver x is
 //   f_x * power * V(x, y) * max(0, cos theta_x) * max(0, cos theta_y) / |x - y|^2
 // for a surface VPL (cos theta_y taken on both sides when doubleSided), and
 //   f_x * power * falloff * V * max(0, cos theta_x) / |x - y|^2 for point and spot lights,

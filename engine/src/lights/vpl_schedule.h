@@ -1,4 +1,4 @@
-// Keller's schedule for the quasi-random walk (SPEC §2): level j holds N_j = floor(rho^j N)
+// Keller's schedule for the quasi-random walk (conventions.md §2): level j holds N_j = floor(rho^j N)
 // paths, `Start` multiplied by rho from level to level and never rounded in between.
 #pragma once
 

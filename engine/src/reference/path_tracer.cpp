@@ -47,7 +47,7 @@ SurfacePoint PathTracer::surfaceAt(const RayHit& hit) const {
 }
 
 PathTracer::Vertex PathTracer::reflectionAt(const SurfacePoint& sp, glm::vec3 incoming) const {
-    // Both faces reflect (SPEC §1): the geometric normal decides which one was hit.
+    // Both faces reflect (conventions.md §1): the geometric normal decides which one was hit.
     float side = glm::dot(sp.geometricNormal, incoming) > 0 ? -1.0f : 1.0f;
     return {sp.position, side * sp.geometricNormal, side * sp.shadingNormal, geometry_->albedo(sp.material, sp.uv)};
 }

@@ -1,5 +1,5 @@
-// The estimator of the reference (SPEC §3): unbiased path tracing of the Lambertian scene of
-// SPEC §1. At every reflection, next-event estimation samples one point on the area lights
+// The estimator of the reference (conventions.md §3): unbiased path tracing of the Lambertian scene of
+// conventions.md §1. At every reflection, next-event estimation samples one point on the area lights
 // (by power) and every punctual light exactly; the cosine-sampled continuation also collects
 // the emission it hits. Both strategies see the area lights, so their estimates are combined
 // with the power heuristic (Veach's multiple importance sampling).

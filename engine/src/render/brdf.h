@@ -1,7 +1,7 @@
 // The glTF 2.0 metallic-roughness BRDF (glTF 2.0 specification, appendix B.3.5, the "final BRDF"
 // that shares c_diff, f0 and alpha between the metal and the dielectric):
 //
-//   c_diff = baseColor (1 - metallic)          (SPEC §1's rho)
+//   c_diff = baseColor (1 - metallic)          (the rho of conventions.md §1)
 //   f0     = mix(0.04, baseColor, metallic)
 //   alpha  = roughness^2
 //   F      = f0 + (1 - f0) (1 - |V.H|)^5       (Schlick)

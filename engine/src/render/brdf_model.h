@@ -13,7 +13,7 @@ namespace irad {
 
 // A material is purely diffuse when metallic = 0 and roughness = 1 at every point (factor
 // times texture channel, clamped to [0, 1], over all of the metallic-roughness texture's
-// texels): the roughest dielectric, which SPEC §1's Lambertian model stands for.
+// texels): the roughest dielectric, which the Lambertian model of conventions.md §1 stands for.
 bool isPurelyDiffuse(const Scene& scene, const Material& material);
 
 // Auto: true when any material that a drawn primitive uses is not purely diffuse (glTF's

@@ -1,4 +1,4 @@
-// The camera of SPEC §1: the K-th glTF camera (node transform, yfov, aspect from the image),
+// The camera of conventions.md §1: the K-th glTF camera (node transform, yfov, aspect from the image),
 // or, with none, the bounding box framed along -Z with a 45 degree vertical field of view.
 // Orthographic cameras (glTF's xmag, ymag) see along the camera's -Z from every point of the
 // view rectangle; the image's aspect sets its width, as it does a perspective camera's.

@@ -1,5 +1,5 @@
 // The scene on the GPU: one vertex and index buffer per mesh primitive, shared by all its
-// instances (SPEC §1), a draw list of (instance, primitive), the material table and, only when
+// instances (conventions.md §1), a draw list of (instance, primitive), the material table and, only when
 // some material is textured, its textures with one descriptor set per material.
 // Owns all of it; the VulkanContext must outlive it.
 #pragma once

@@ -119,7 +119,7 @@ Result<OwnedPipeline> createGraphicsPipeline(const VulkanContext& ctx, const Gra
     viewport.scissorCount = 1;
     VkPipelineRasterizationStateCreateInfo raster{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
     raster.polygonMode = VK_POLYGON_MODE_FILL;
-    raster.cullMode = VK_CULL_MODE_NONE;  // both faces reflect and occlude (SPEC §1)
+    raster.cullMode = VK_CULL_MODE_NONE;  // both faces reflect and occlude (conventions.md §1)
     raster.frontFace = d.frontFace;
     raster.depthClampEnable = d.depthClamp ? VK_TRUE : VK_FALSE;
     raster.lineWidth = 1.0f;

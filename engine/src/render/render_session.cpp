@@ -113,7 +113,7 @@ LightKinds lightKindsOf(const std::vector<Vpl>& vpls) {
 // sum of P terms rounded P times: the relative error grows like P * 2^-24 in the worst case and
 // about sqrt(P) 2^-24 when roundings cancel. Measured on the 10^6-VPL directional floor
 // (tests/test_extremes_long.cpp): 2.0e-4 at 31 250 passes, 3.5e-5 at 3 907. Keeping P at most
-// 4096 keeps the error under the 1e-4 issue 4 asks for; the batch grows past --batch to get there.
+// 4096 keeps the error under the 1e-4 of the scale-invariance tests; the batch grows past --batch to get there.
 constexpr uint64_t kMaxPassesForAccuracy = 4096;
 
 // The dynamic-offset alignment of a pass's window of VPL records, which the shadow pass reads as
@@ -454,7 +454,7 @@ void RenderSession::Impl::writeCameras() {
 
 glm::vec2 RenderSession::Impl::jitterOfStep(uint32_t step) const {
     // Halton (2, 3) points: the passes sample the pixel area evenly, so edges converge to the
-    // box-filtered pixel average (SPEC §1); pass 0 sits at the pixel centre.
+    // box-filtered pixel average (conventions.md §1); pass 0 sits at the pixel centre.
     const uint64_t k = uint64_t(step % kMaxJitters) + 1 + jitterOffset;  // jitterOffset: 0 but for beginWithVpls
     return glm::vec2(float(RadicalInverse(0, k)) - 0.5f, float(RadicalInverse(1, k)) - 0.5f);
 }

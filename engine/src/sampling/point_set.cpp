@@ -1,4 +1,4 @@
-// The four samplers of SPEC §2 behind one interface: Halton, Hammersley, scrambled Halton and
+// The four samplers of conventions.md §2 behind one interface: Halton, Hammersley, scrambled Halton and
 // PCG32. Every sample() is a pure function of (i, dim) and the sampler's seed, so the walk may
 // evaluate points from any number of threads in any order.
 #include <algorithm>
@@ -129,7 +129,7 @@ public:
 
 // The Hammersley set (i/N, Phi_2(i)) is better stratified than any N-point Halton prefix but
 // only as a whole, so only level 0, which uses all N paths, takes its light positions from it;
-// the continued paths read Halton points (SPEC §2).
+// the continued paths read Halton points (conventions.md §2).
 class HammersleyPoints final : public HaltonPoints {
 public:
     explicit HammersleyPoints(uint64_t count) : count_(count) {}

@@ -1,4 +1,4 @@
-// Low-discrepancy (and random) points for the quasi-random walk, SPEC §2.
+// Low-discrepancy (and random) points for the quasi-random walk, conventions.md §2.
 // Path i reads coordinate `dim` of point x_i: dims (0,1) place the light sample, dims
 // (2k+2, 2k+3) choose the direction at bounce k.
 #pragma once
@@ -36,7 +36,7 @@ public:
         for (uint64_t n = 0; n < count; ++n) out[n] = sample(begin + n, dim);
     }
     // The light position of level-0 (direct light) sample i: dims (0,1) for every sampler
-    // except Hammersley, which uses its point set (i/N, Phi_2(i)) here (SPEC §2).
+    // except Hammersley, which uses its point set (i/N, Phi_2(i)) here (conventions.md §2).
     virtual std::array<double, 2> directLightSample(uint64_t i) const {
         return {sample(i, 0), sample(i, 1)};
     }

@@ -1,4 +1,4 @@
-// Two rooms joined by a narrow door (Veach's "ajar door" setting, issue 9): the camera stands
+// Two rooms joined by a narrow door (Veach's "ajar door" setting): the camera stands
 // in room A, the only light hangs from the ceiling of room B, and every ray of light that
 // reaches room A passes through an opening 8 cm wide. The light walk leaves almost all of its
 // VPLs in room B, which the camera does not see; the built-in scene lets view-driven VPL

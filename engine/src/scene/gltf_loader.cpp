@@ -1,4 +1,4 @@
-// glTF 2.0 -> irad::Scene, following SPEC §1. tinygltf parses the JSON and fetches buffers and
+// glTF 2.0 -> irad::Scene, following conventions.md §1. tinygltf parses the JSON and fetches buffers and
 // images; everything it leaves unchecked (accessor byte ranges, indices between objects, the
 // shape of the node graph) is checked here before a byte is read, so a malformed file yields
 // a message naming the file and the object, never an out-of-bounds read.
@@ -1175,7 +1175,7 @@ Result<Scene> GltfConverter::convert() {
     nodeLights_.assign(model_.nodes.size(), {});
     Status walked = walkNodes(*roots);
     if (!walked) return walked;
-    // SPEC §1 picks "the first camera in node order": the order of the file's nodes array,
+    // conventions.md §1 picks "the first camera in node order": the order of the file's nodes array,
     // whatever order the hierarchy lists them in.
     std::stable_sort(camerasByNode_.begin(), camerasByNode_.end(),
                      [](const auto& a, const auto& b) { return a.first < b.first; });

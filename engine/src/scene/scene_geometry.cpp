@@ -37,7 +37,7 @@ static glm::vec3 faceNormal(glm::vec3 a, glm::vec3 b, glm::vec3 c) {
 }
 
 // Primitives without normals are shaded flat: each face gets its own three vertices, so that
-// the renderer and the walk both interpolate the face normal (SPEC §1: "computed from the
+// the renderer and the walk both interpolate the face normal (conventions.md §1: "computed from the
 // faces when missing").
 static PreparedPrimitive flatShaded(const Primitive& p, int material) {
     PreparedPrimitive out;

@@ -1,5 +1,5 @@
 // The scene as the walk and the renderer both see it: primitives with complete normals,
-// instance transforms as matrices, materials evaluated per SPEC §1, world bounds, the
+// instance transforms as matrices, materials evaluated per conventions.md §1, world bounds, the
 // area-weighted mean albedo rho-bar and the list of emitting triangles. Built once per render
 // from an irad::Scene; everything derived from the scene (never a constant) starts here.
 #pragma once
@@ -67,7 +67,7 @@ public:
     glm::vec3 center() const { return 0.5f * (boundsMin_ + boundsMax_); }
     float radius() const { return radius_; }  // half the bounding box diagonal
     double surfaceArea() const { return surfaceArea_; }
-    // rho-bar of SPEC §2: area-weighted, channel- and texture-averaged, before the clamp.
+    // rho-bar of conventions.md §2: area-weighted, channel- and texture-averaged, before the clamp.
     double meanAlbedo() const { return meanAlbedo_; }
     size_t triangleCount() const { return triangleCount_; }
     bool usesTextures() const { return usesTextures_; }

@@ -1,4 +1,4 @@
-// Keller's fixed-length quasi-random walk for dynamic scenes (SPEC §2): every path makes
+// Keller's fixed-length quasi-random walk for dynamic scenes (conventions.md §2): every path makes
 // exactly l_max = ceil(-log N / log rho-bar) reflections (levels 0 .. l_max) unless it escapes
 // the scene, so paths are interchangeable units of work, and a frame can replace a slice of
 // them. The paths of one frame form a *generation*: M paths that read the points
@@ -45,7 +45,7 @@ struct FixedWalkSettings {
 };
 
 // Path i (firstPath <= i < firstPath + paths) reads point x_i as the quasi-random walk does
-// (SPEC §2: dims 0, 1 the light position, 2k + 2, 2k + 3 the direction at bounce k) and leaves
+// (conventions.md §2: dims 0, 1 the light position, 2k + 2, 2k + 3 the direction at bounce k) and leaves
 //   level 0 (area light): P = Le / (M p(y0)); level j >= 1: P = beta_j rho(y_j) / (pi M),
 // i.e. Keller's schedule with N_j = M at every level. The punctual lights' exact level-0 VPLs
 // come first, as in quasiRandomWalk; schedule.pathsAtLevel is M for levels 0 .. maxLevel.

@@ -1,5 +1,5 @@
 // Chooses where light paths start: lights are picked in proportion to their emitted power
-// (SPEC §2), then a point is taken area-uniformly on an emitting triangle (or the punctual
+// (conventions.md §2), then a point is taken area-uniformly on an emitting triangle (or the punctual
 // light's position) and a direction is drawn as the light emits.
 #pragma once
 

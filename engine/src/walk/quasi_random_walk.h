@@ -1,4 +1,4 @@
-// Keller's quasi-random walk (SPEC §2): N paths leave the lights; path i continues at
+// Keller's quasi-random walk (conventions.md §2): N paths leave the lights; path i continues at
 // reflection j while i < N_j; each level leaves one VPL per live path.
 #pragma once
 
@@ -63,7 +63,7 @@ inline WalkTriangle walkTriangle(const PreparedInstance& inst, const PreparedPri
 // ray: the hit moved off its triangle's edges (edgeMargin of walk/light_sampler.h), so that
 // the next ray does not start in a neighbouring wall's plane and the VPL's shadow map does not
 // clip that wall away; its normals turned to the side the light arrives from, since both faces
-// reflect (SPEC §1). Every walk takes its hits through this or through WalkSurfaces, which
+// reflect (conventions.md §1). Every walk takes its hits through this or through WalkSurfaces, which
 // reproduces it from per-triangle records.
 SurfacePoint walkHitPoint(const SceneGeometry& geometry, const RayHit& hit, glm::vec3 direction);
 

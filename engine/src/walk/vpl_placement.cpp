@@ -56,7 +56,7 @@ void parallelFor(size_t n, unsigned threads, Fn fn) {
 // A camera-visible point: the first hit of a primary ray, its normals turned to the camera.
 struct ViewPoint {
     glm::vec3 position, geometricNormal, shadingNormal;
-    glm::vec3 albedo;  // rho / pi: the receiver's Lambertian BRDF (SPEC §1)
+    glm::vec3 albedo;  // rho / pi: the receiver's Lambertian BRDF (conventions.md §1)
 };
 
 // A point reached by a camera sub-path: y with the side of its surface the sub-path arrived on.
@@ -64,7 +64,7 @@ struct SurfaceHit {
     glm::vec3 position, geometricNormal, shadingNormal, albedo;
 };
 
-// SPEC §2's contribution of v at a receiver with shading normal n, after f_x and before
+// the contribution (conventions.md §2) of v at a receiver with shading normal n, after f_x and before
 // visibility: the CPU twin of shade.frag's vplIrradiance. maxG: the clamp on cos cos / d^2.
 glm::vec3 vplIrradiance(const Vpl& v, glm::vec3 x, glm::vec3 n, float maxG) {
     if (v.kind == VplKind::Directional) {

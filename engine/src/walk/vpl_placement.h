@@ -1,11 +1,11 @@
-// Where the VPLs go (issue 9): as Keller's walk leaves them (`light`), pruned of those no
+// Where the VPLs go: as Keller's walk leaves them (`light`), pruned of those no
 // camera-visible point receives (`prune`), or placed where the camera needs them (`view`),
 // after Segovia, Iehl, Mitanchey and Peroche, "Bidirectional Instant Radiosity" (EGSR 2006).
 // `auto` decides between light and view from a cheap pre-pass: the share of the light's
 // first-bounce flux (level-1 VPLs of a pilot walk) that lands on surfaces the camera sees; light
 // at or above autoThreshold (20 %; the Cornell box has 64 %, the door scene 0.6 %), else view.
 //
-// Every mode keeps SPEC §2's estimator unbiased: the image is the sum over VPLs of
+// Every mode keeps the estimator of conventions.md §2 unbiased: the image is the sum over VPLs of
 //   f_x P V G(x, y),
 // and each mode only changes which VPLs are summed and with what power, so that the expected
 // sum stays the same. The derivation, as the code follows it:
