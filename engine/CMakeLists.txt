@@ -1,5 +1,5 @@
-# The engine library, laid out as the pipeline runs: scene -> sampling -> walk -> lights ->
-# render -> image.
+# The engine library, in folders layered as the pipeline runs (tests/check_layers.py): image,
+# sampling, scene, lights, reference, walk, vk, render, session; each includes only those before it.
 # One concept per file; the glob keeps the list in the tree itself.
 file(GLOB_RECURSE IRAD_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(irad_engine ${IRAD_ENGINE_SOURCES})
@@ -25,9 +25,24 @@ add_dependencies(irad_engine irad_shaders_spirv)
 # Vulkan structs are written `VkFooInfo info{VK_STRUCTURE_TYPE_FOO}`: the rest is value-initialised
 # on purpose, which -Wextra would flag member by member.
 target_compile_options(irad_engine PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
-# irad calls Vulkan through its own loaded pointers (render/vk_dispatch.h), so that a host's
+# irad calls Vulkan through its own loaded pointers (vk/vk_dispatch.h), so that a host's
 # loader can be used and irad's symbols never clash with the host's.
 target_compile_definitions(irad_engine PRIVATE VK_NO_PROTOTYPES)
+
+# Headers defining a hash of some of the engine's code (cmake/HashSources.cmake), regenerated
+# when any of those files changes.
+function(irad_hash_sources header macro prefix length)
+  string(REPLACE ";" "|" arg "${ARGN}")
+  add_custom_command(
+    OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/${header}
+    COMMAND ${CMAKE_COMMAND} "-DSOURCES=${arg}" -DROOT=${PROJECT_SOURCE_DIR} -DMACRO=${macro} -DPREFIX=${prefix}
+            -DLENGTH=${length} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/${header}
+            -P ${PROJECT_SOURCE_DIR}/cmake/HashSources.cmake
+    DEPENDS ${ARGN} ${PROJECT_SOURCE_DIR}/cmake/HashSources.cmake
+    COMMENT "Hashing the sources of ${header}"
+    VERBATIM)
+  target_sources(irad_engine PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated/${header})
+endfunction()
 
 # irad's version and a hash of the engine's code, for the identity of a shard's part
 # (irad/shard.h: iradVersion()).
@@ -35,15 +50,18 @@ file(GLOB_RECURSE IRAD_ENGINE_CODE CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/*.h ${CMAKE_CURRENT_SOURCE_DIR}/include/*.h
   ${PROJECT_SOURCE_DIR}/shaders/*.comp ${PROJECT_SOURCE_DIR}/shaders/*.vert ${PROJECT_SOURCE_DIR}/shaders/*.frag
   ${PROJECT_SOURCE_DIR}/shaders/*.glsl)
-string(REPLACE ";" "|" IRAD_ENGINE_CODE_ARG "${IRAD_ENGINE_CODE}")
-add_custom_command(
-  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/irad_engine_version.h
-  COMMAND ${CMAKE_COMMAND} "-DSOURCES=${IRAD_ENGINE_CODE_ARG}" -DROOT=${PROJECT_SOURCE_DIR}
-          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/irad_engine_version.h
-          -P ${PROJECT_SOURCE_DIR}/cmake/EngineCodeVersion.cmake
-  DEPENDS ${IRAD_ENGINE_CODE} ${PROJECT_SOURCE_DIR}/cmake/EngineCodeVersion.cmake
-  COMMENT "Hashing the engine's sources"
-  VERBATIM)
-target_sources(irad_engine PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated/irad_engine_version.h)
+irad_hash_sources(irad_engine_version.h IRAD_ENGINE_CODE_HASH "" 12 ${IRAD_ENGINE_CODE})
+
+# The reference path tracer's code version (irad/reference.h: referenceCodeVersion()), which
+# keys cached references: the reference folder and the folders below it, which are all it may
+# include (tests/check_layers.py enforces the order), with the public headers.
+set(IRAD_REFERENCE_CODE)
+foreach(folder image sampling scene lights reference)
+  file(GLOB_RECURSE found CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${folder}/*.cpp
+       ${CMAKE_CURRENT_SOURCE_DIR}/src/${folder}/*.h)
+  list(APPEND IRAD_REFERENCE_CODE ${found})
+endforeach()
+file(GLOB IRAD_PUBLIC_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/irad/*.h)
+irad_hash_sources(reference_version.h IRAD_REFERENCE_CODE_VERSION "pt-" 16 ${IRAD_REFERENCE_CODE} ${IRAD_PUBLIC_HEADERS})
 target_include_directories(irad_engine PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(irad_engine PRIVATE IRAD_VERSION="${PROJECT_VERSION}")

@@ -1,3 +1,2 @@
 add_subdirectory(irad)
 add_subdirectory(host)
-add_subdirectory(bench)

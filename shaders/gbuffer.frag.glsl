@@ -25,7 +25,7 @@ layout(location = 1) out vec4 outNormal;    // shading normal on the side the ca
 layout(location = 2) out vec4 outAlbedo;    // rho
 layout(location = 3) out vec4 outEmission;  // Le towards the camera
 #ifdef IRAD_SPECULAR
-// The glTF BRDF's extra target (render/brdf.h): f0 = mix(0.04, baseColor, metallic) and
+// The glTF BRDF's extra target (scene/brdf.h): f0 = mix(0.04, baseColor, metallic) and
 // alpha = roughness^2, floored as brdf::kMinAlpha floors it.
 layout(location = 4) out vec4 outSpecular;
 const float kMinAlpha = 1e-3;

@@ -7,7 +7,7 @@ layout(constant_id = 0) const bool kHasSurface = true;
 layout(constant_id = 1) const bool kHasPunctual = false;     // point and spot lights
 layout(constant_id = 2) const bool kHasDirectional = false;
 // The receivers' BRDF: false, the Lambertian rho/pi of conventions.md §1; true, glTF's metallic-roughness BRDF
-// (render/brdf.h), which reads the G-buffer's fifth target and the camera position.
+// (scene/brdf.h), which reads the G-buffer's fifth target and the camera position.
 layout(constant_id = 3) const bool kSpecular = false;
 // Records in a pass's window of the VPL buffer (the size of the uniform block below).
 layout(constant_id = 4) const uint kPassStride = 1u;
@@ -178,7 +178,7 @@ vec3 vplIrradiance(GpuVpl v, vec3 x, vec3 n, out vec3 l) {
     return v.power.rgb * g * cubeVisibility(v, x, n);
 }
 
-// glTF 2.0's metallic-roughness BRDF; the C++ mirror is brdf::evaluate (render/brdf.h): the
+// glTF 2.0's metallic-roughness BRDF; the C++ mirror is brdf::evaluate (scene/brdf.h): the
 // same operations in the same order. n, v (to the viewer), l (to the light) unit vectors.
 vec3 schlick(vec3 f0, float vh) {
     float m = 1.0 - clamp(vh, 0.0, 1.0);

@@ -57,6 +57,12 @@ endif()
 # The Kubernetes example (examples/kubernetes/render-indexed-job.yaml) without a cluster: its
 # structure, then its containers' scripts run here as the pods would run them (~8 s).
 find_package(Python3 COMPONENTS Interpreter)
+# The engine's folders include downward only and programs outside engine/ and tests/ use the
+# public API alone.
+if(Python3_Interpreter_FOUND)
+  add_test(NAME Layers COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Layers PROPERTIES LABELS cpu)
+endif()
 if(TARGET irad AND Python3_Interpreter_FOUND)
   add_test(NAME KubernetesManifest
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/kubernetes/check_manifest.py
@@ -64,3 +70,6 @@ if(TARGET irad AND Python3_Interpreter_FOUND)
             ${CMAKE_CURRENT_BINARY_DIR}/output/kubernetes)
   set_tests_properties(KubernetesManifest PROPERTIES ENVIRONMENT "IRAD_VALIDATION=1" LABELS cluster TIMEOUT 300)
 endif()
+
+# irad_bench_floor: benchmarks of the engine's internals beside the machine's floor (not a test).
+add_subdirectory(bench)

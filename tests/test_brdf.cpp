@@ -1,4 +1,4 @@
-// The glTF metallic-roughness BRDF (render/brdf.h, mirrored by shaders/shade.frag):
+// The glTF metallic-roughness BRDF (scene/brdf.h, mirrored by shaders/shade.frag):
 // - white furnace: the directional albedo E(wo) = integral of f cos over the hemisphere, by a
 //   deterministic quadrature (the specular lobe over the GGX distribution's own CDF, so that
 //   even alpha = 1e-3 is resolved; the diffuse lobe over the cosine's), for several roughness
@@ -31,14 +31,14 @@
 
 #include "irad/renderer.h"
 #include "irad/scene.h"
-#include "reference/camera_rays.h"
-#include "render/brdf.h"
-#include "render/brdf_model.h"
-#include "render/camera_setup.h"
+#include "scene/brdf.h"
+#include "scene/brdf_model.h"
+#include "scene/camera_rays.h"
+#include "scene/camera_setup.h"
 #include "render_helpers.h"
+#include "lights/light_sampler.h"
 #include "sampling/point_set.h"
 #include "scene/scene_geometry.h"
-#include "walk/light_sampler.h"
 
 namespace irad {
 namespace {

@@ -20,7 +20,7 @@
 #include "irad/scene.h"
 #include "irad/session.h"
 #include "irad/visibility_oracle.h"
-#include "render/camera_setup.h"
+#include "scene/camera_setup.h"
 #include "render_helpers.h"
 #include "scene/scene_geometry.h"
 #include "test_support.h"

@@ -12,10 +12,10 @@
 #include "irad/compare.h"
 #include "irad/dynamic.h"
 #include "render_helpers.h"
+#include "lights/light_sampler.h"
+#include "scene/ray_scene.h"
 #include "scene/scene_geometry.h"
 #include "walk/fixed_length_walk.h"
-#include "walk/light_sampler.h"
-#include "walk/ray_scene.h"
 
 using namespace irad;
 

@@ -28,13 +28,13 @@
 #include "irad/compare.h"
 #include "irad/reference.h"
 #include "irad/scene.h"
-#include "render/camera_setup.h"
+#include "scene/camera_setup.h"
 #include "render_helpers.h"
+#include "lights/light_sampler.h"
 #include "sampling/point_set.h"
+#include "scene/ray_scene.h"
 #include "scene/scene_geometry.h"
-#include "walk/light_sampler.h"
 #include "walk/quasi_random_walk.h"
-#include "walk/ray_scene.h"
 #include "walk/vpl_placement.h"
 
 using namespace irad;

@@ -26,10 +26,10 @@
 
 #include "irad/reference.h"
 #include "irad/scene.h"
-#include "reference/camera_rays.h"
-#include "render/camera_setup.h"
+#include "scene/camera_rays.h"
+#include "scene/camera_setup.h"
+#include "scene/ray_scene.h"
 #include "scene/scene_geometry.h"
-#include "walk/ray_scene.h"
 
 namespace irad {
 namespace {

@@ -12,9 +12,9 @@
 #include "render_helpers.h"
 #include "scene/scene_geometry.h"
 #include "test_support.h"
-#include "walk/light_sampler.h"
+#include "lights/light_sampler.h"
+#include "scene/ray_scene.h"
 #include "walk/quasi_random_walk.h"
-#include "walk/ray_scene.h"
 
 namespace irad {
 namespace {

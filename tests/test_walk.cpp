@@ -5,12 +5,12 @@
 #include <cmath>
 #include <string>
 
+#include "lights/light_sampler.h"
 #include "lights/vpl_schedule.h"
 #include "sampling/point_set.h"
+#include "scene/ray_scene.h"
 #include "scene/scene_geometry.h"
-#include "walk/light_sampler.h"
 #include "walk/quasi_random_walk.h"
-#include "walk/ray_scene.h"
 #include "walk/walk_step.h"
 
 using namespace irad;

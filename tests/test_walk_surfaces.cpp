@@ -7,9 +7,9 @@
 #include <random>
 
 #include "extreme_scenes.h"
+#include "scene/ray_scene.h"
 #include "scene/scene_geometry.h"
 #include "walk/quasi_random_walk.h"
-#include "walk/ray_scene.h"
 #include "walk/walk_surfaces.h"
 
 using namespace irad;

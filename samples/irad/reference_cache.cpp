@@ -9,12 +9,10 @@
 #include <fstream>
 #include <sys/stat.h>
 
-#include "reference_version.h"
+#include "irad/reference.h"
 #include "scene_source.h"
 
 namespace irad::cli {
-
-const char* referenceCodeVersion() { return IRAD_REFERENCE_CODE_VERSION; }
 
 std::string cacheDirectory() {
     if (const char* d = std::getenv("IRAD_CACHE_DIR"); d && *d) return d;

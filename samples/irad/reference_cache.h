@@ -14,10 +14,6 @@
 
 namespace irad::cli {
 
-// Identifies the path tracer's code: a hash of its sources taken at build time
-// (samples/irad/reference_version.cmake), so that changing the reference invalidates the cache.
-const char* referenceCodeVersion();
-
 // The cache directory (not created); empty when no variable gives one.
 std::string cacheDirectory();
 // Creates the directory and its parents; false (with errno) if that fails.

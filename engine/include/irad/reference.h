@@ -13,12 +13,12 @@
 // - Point and spot lights have intensity I = color * intensity (W/sr), spots the smooth
 //   KHR_lights_punctual falloff; a directional light gives irradiance E = color * intensity
 //   to a surface facing it, along Light::direction (where the light travels).
-// - The camera is the renderer's (render/camera_setup.h): both images line up pixel for pixel.
+// - The camera is the renderer's (scene/camera_setup.h): both images line up pixel for pixel.
 //   A pixel is the average radiance over its area (box filter, uniform random sub-pixel
 //   positions); alpha is the fraction of its samples that hit geometry.
 // - The BRDF (ReferenceSettings::brdf, decided from the scene as the renderer decides it): with
 //   the glTF BRDF, the surface the camera sees reflects with glTF's metallic-roughness BRDF
-//   (render/brdf.h) and every later reflection stays Lambertian, which is exactly what the
+//   (scene/brdf.h) and every later reflection stays Lambertian, which is exactly what the
 //   renderer models (glossy receivers, diffuse VPLs).
 #pragma once
 
@@ -47,7 +47,7 @@ struct ReferenceSettings {
 
 // Kollig & Keller's bias compensation (2004) of RenderSettings::clamp: the radiance the clamp
 // removed from `settings`' render, estimated by gather paths of bounded length from the
-// receivers (reference/clamp_compensation.h has the derivation). Adding it to
+// receivers (session/clamp_compensation.h has the derivation). Adding it to
 // Renderer::render(scene, settings)'s image (RGB) gives the unclamped estimator's expectation
 // with the clamped estimator's noise plus this image's own. It re-runs the renderer's walk
 // (deterministic: the same VPLs), then traces on the CPU; settings.clamp == 0 gives an all-zero
@@ -79,5 +79,9 @@ Status addCompensation(Image& image, const Image& compensation);
 // receives the fraction of rows done, always from the calling thread, ending with 1.
 Result<Image> renderReference(const Scene& scene, const ReferenceSettings& settings,
                               const std::function<void(double fraction)>& progress = {});
+
+// Identifies the path tracer's code: a hash, taken at build time, of its sources and of all it
+// may include, so that a cache of references can tell when a cached image is out of date.
+const char* referenceCodeVersion();
 
 }  // namespace irad

@@ -19,7 +19,7 @@ enum class SamplerKind { Halton, Hammersley, Scrambled, Random };
 // The BRDF at the receivers, the surfaces the camera sees (the walk is always diffuse: VPLs
 // are diffuse emitters). Diffuse: the Lambertian rho/pi of conventions.md §1. Gltf: glTF 2.0's
 // metallic-roughness BRDF (Lambert + GGX specular, Smith masking, Schlick Fresnel; see
-// render/brdf.h). Auto: Gltf when any material the scene draws is not purely diffuse, i.e.
+// scene/brdf.h). Auto: Gltf when any material the scene draws is not purely diffuse, i.e.
 // has metallic > 0 or roughness < 1 somewhere (factor times texture, at any texel); otherwise
 // Diffuse, and then no specular pipeline or G-buffer target is built.
 enum class BrdfModel { Auto, Diffuse, Gltf };

@@ -9,7 +9,7 @@ ShadowFrame shadowFrameFor(glm::vec3 center, float radius) {
     f.invFar = 1.0f / (4.0f * radius * 1.01f);
     // Geometry nearer than this is clipped out of the cube maps, leaving a hole toward it; the
     // walk keeps VPLs at least 2 near from their triangles' edges (kEdgeDistance in
-    // walk/light_sampler.h), so a neighbouring wall at a concave edge is never that close. It
+    // lights/light_sampler.h), so a neighbouring wall at a concave edge is never that close. It
     // cannot be much smaller: the VPL's own surface, edge-on in the side faces, rounds into
     // slivers that a smaller near lets through (1e-7 R moved shadows by 2 % relRMSE between
     // scene scales). Drawing the nearer geometry at the nearest depth instead (depth clamp)
@@ -17,17 +17,6 @@ ShadowFrame shadowFrameFor(glm::vec3 center, float radius) {
     // Cornell box.
     f.nearPlane = kShadowNear * radius;
     return f;
-}
-
-VplInput toGpuInput(const Vpl& vpl, const ShadowFrame& frame) {
-    VplInput v;
-    const bool lifted = vpl.kind == VplKind::Surface && !vpl.doubleSided;
-    const glm::vec3 position = lifted ? vpl.position + 2.0f * frame.nearPlane * vpl.normal : vpl.position;
-    v.position = glm::vec4(position, float(uint32_t(vpl.kind)));
-    v.axis = glm::vec4(vpl.normal, vpl.doubleSided ? 1.0f : 0.0f);
-    v.power = glm::vec4(vpl.power, float(vpl.level));
-    v.cone = glm::vec4(vpl.cosInner, vpl.cosOuter, 0, 0);
-    return v;
 }
 
 int shadowFacesOf(const Vpl& vpl) {

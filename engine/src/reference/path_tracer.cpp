@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "render/brdf_model.h"
-#include "walk/light_sampler.h"
+#include "lights/light_sampler.h"
+#include "scene/brdf_model.h"
 
 namespace irad {
 namespace {

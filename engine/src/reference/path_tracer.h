@@ -5,7 +5,7 @@
 // with the power heuristic (Veach's multiple importance sampling).
 //
 // With the glTF BRDF (ReferenceSettings::brdf), the first reflection, the surface the camera
-// sees, reflects with glTF's metallic-roughness BRDF (render/brdf.h), as the renderer's
+// sees, reflects with glTF's metallic-roughness BRDF (scene/brdf.h), as the renderer's
 // receivers do; every later reflection stays Lambertian, as the walk's VPLs are. That vertex
 // samples a mixture of GGX visible normals (Heitz 2018) and the cosine, and both its light
 // sample and its BSDF sample are weighted with the mixture's density.
@@ -16,10 +16,10 @@
 
 #include "irad/scene.h"
 #include "reference/area_lights.h"
-#include "render/brdf.h"
 #include "sampling/point_set.h"
+#include "scene/brdf.h"
+#include "scene/ray_scene.h"
 #include "scene/scene_geometry.h"
-#include "walk/ray_scene.h"
 
 namespace irad {
 

@@ -7,14 +7,15 @@
 #include <vector>
 
 #include "irad/reference.h"
+#include "reference_version.h"
 #include "reference/area_lights.h"
-#include "reference/camera_rays.h"
 #include "reference/path_tracer.h"
-#include "render/brdf_model.h"
-#include "render/camera_setup.h"
 #include "sampling/point_set.h"
+#include "scene/brdf_model.h"
+#include "scene/camera_rays.h"
+#include "scene/camera_setup.h"
+#include "scene/ray_scene.h"
 #include "scene/scene_geometry.h"
-#include "walk/ray_scene.h"
 
 namespace irad {
 namespace {
@@ -94,5 +95,7 @@ Result<Image> renderReference(const Scene& scene, const ReferenceSettings& setti
     if (progress) progress(1.0);
     return image;
 }
+
+const char* referenceCodeVersion() { return IRAD_REFERENCE_CODE_VERSION; }
 
 }  // namespace irad

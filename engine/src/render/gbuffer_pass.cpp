@@ -2,8 +2,8 @@
 
 #include "irad_shaders/gbuffer.vert.spv.h"
 #include "irad_shaders/gbuffer_plain.frag.spv.h"
-#include "irad_shaders/gbuffer_textured.frag.spv.h"
 #include "irad_shaders/gbuffer_plain_specular.frag.spv.h"
+#include "irad_shaders/gbuffer_textured.frag.spv.h"
 #include "irad_shaders/gbuffer_textured_specular.frag.spv.h"
 
 namespace irad {

@@ -1,6 +1,6 @@
 // What the camera sees, rendered once per accumulation pass through that pass's jittered pixel
 // centre: world position and coverage, shading normal, albedo and emitted radiance, and for the
-// glTF BRDF (render/brdf.h) a fifth target with f0 and alpha. Reversed-Z
+// glTF BRDF (scene/brdf.h) a fifth target with f0 and alpha. Reversed-Z
 // D32 depth with an infinite far plane, so depth precision does not depend on scene scale.
 // Owns its targets, render pass, framebuffer and pipeline.
 #pragma once

@@ -6,9 +6,9 @@
 
 #include <vector>
 
-#include "render/pipeline_builder.h"
-#include "render/vk_memory.h"
 #include "scene/scene_geometry.h"
+#include "vk/pipeline_builder.h"
+#include "vk/vk_memory.h"
 
 namespace irad {
 

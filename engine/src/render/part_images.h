@@ -7,8 +7,8 @@
 #include <memory>
 
 #include "irad/image.h"
-#include "render/pipeline_builder.h"
-#include "render/vk_memory.h"
+#include "vk/pipeline_builder.h"
+#include "vk/vk_memory.h"
 
 namespace irad {
 

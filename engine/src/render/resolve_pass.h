@@ -8,8 +8,8 @@
 
 #include "irad/image.h"
 #include "render/gbuffer_pass.h"
-#include "render/pipeline_builder.h"
-#include "render/vk_memory.h"
+#include "vk/pipeline_builder.h"
+#include "vk/vk_memory.h"
 
 namespace irad {
 

@@ -2,6 +2,7 @@
 
 #include "irad_shaders/fullscreen.vert.spv.h"
 #include "irad_shaders/shade.frag.spv.h"
+#include "render/gpu_types.h"
 
 namespace irad {
 

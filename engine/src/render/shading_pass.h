@@ -4,7 +4,7 @@
 // ONE/ONE blending (with interleaved sampling, emission and coverage into a second image).
 // Owns the accumulation images, render pass, framebuffer and pipeline.
 // The receivers' BRDF follows the G-buffer: Lambertian rho/pi, or glTF's metallic-roughness
-// BRDF (render/brdf.h) when the G-buffer has its specular target (a specialisation of
+// BRDF (scene/brdf.h) when the G-buffer has its specular target (a specialisation of
 // shade.frag; the camera position comes from the camera buffer).
 #pragma once
 

@@ -2,7 +2,7 @@
 // VPL, filled by layered render passes of a few slots each, whose draws are instanced once per
 // (VPL, face); the vertex shader derives each face's projection from the VPL record and culls
 // unneeded faces. Several small render passes, rather than one for the batch, let lavapipe
-// rasterise one while it sets up the next (measured 1.5x on the maps, samples/bench).
+// rasterise one while it sets up the next (measured 1.5x on the maps, tests/bench).
 // Owns its image, render pass, framebuffers and pipeline.
 #pragma once
 

@@ -6,6 +6,26 @@
 
 namespace irad {
 
+namespace {
+
+// A one-sided surface VPL is uploaded lifted off its surface by twice the near plane: its own
+// surface then lies below every one of its cube faces' near planes instead of edge-on through
+// the eye, so the maps can draw what is nearer than near at the nearest depth (depth clamp)
+// rather than clip it, and a wall closer to the VPL than near still occludes. 2 near is
+// 2e-5 of the scene radius: the VPL's light moves by that much.
+VplInput toGpuInput(const Vpl& vpl, const ShadowFrame& frame) {
+    VplInput v;
+    const bool lifted = vpl.kind == VplKind::Surface && !vpl.doubleSided;
+    const glm::vec3 position = lifted ? vpl.position + 2.0f * frame.nearPlane * vpl.normal : vpl.position;
+    v.position = glm::vec4(position, float(uint32_t(vpl.kind)));
+    v.axis = glm::vec4(vpl.normal, vpl.doubleSided ? 1.0f : 0.0f);
+    v.power = glm::vec4(vpl.power, float(vpl.level));
+    v.cone = glm::vec4(vpl.cosInner, vpl.cosOuter, 0, 0);
+    return v;
+}
+
+}  // namespace
+
 struct VplSetupPush {
     uint32_t count, firstRecord, passStride;
     float mapRadius;

@@ -13,8 +13,8 @@
 
 #include "lights/shadow_frame.h"
 #include "lights/vpl.h"
-#include "render/pipeline_builder.h"
-#include "render/vk_memory.h"
+#include "vk/pipeline_builder.h"
+#include "vk/vk_memory.h"
 
 namespace irad {
 

@@ -51,7 +51,7 @@ double radicalInverseBase2(uint64_t a) {
 // so the digits it leaves out weigh less than b^-k < 1 / limit ~ b / 2^64: about 2^-62 in base
 // 3, 2^-51 in the largest base (8161), at the level of double rounding.
 // Base is uint64_t or a std::integral_constant: with the base known at compile time the
-// divisions become multiplications (2.7x faster a call, samples/bench), same digits, same result.
+// divisions become multiplications (2.7x faster a call, tests/bench), same digits, same result.
 template <class Base>
 double reversedDigits(uint64_t a, Base base) {
     const double invBase = 1.0 / double(base);

@@ -18,11 +18,11 @@
 #include <vector>
 
 #include "irad/renderer.h"
+#include "lights/light_sampler.h"
 #include "lights/vpl.h"
+#include "scene/ray_scene.h"
 #include "scene/scene_geometry.h"
-#include "walk/light_sampler.h"
 #include "walk/quasi_random_walk.h"
-#include "walk/ray_scene.h"
 
 namespace irad {
 

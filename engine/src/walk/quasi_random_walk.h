@@ -8,11 +8,11 @@
 #include <vector>
 
 #include "irad/renderer.h"
+#include "lights/light_sampler.h"
 #include "lights/vpl.h"
 #include "lights/vpl_schedule.h"
+#include "scene/ray_scene.h"
 #include "scene/scene_geometry.h"
-#include "walk/light_sampler.h"
-#include "walk/ray_scene.h"
 
 namespace irad {
 
@@ -35,7 +35,7 @@ struct WalkResult {
 
 // A triangle as the walk's hits see it, in world space: its first corner and two edges, its
 // unit face normal (either side; (0, 0, 1) when it has no area) and its edge margin
-// (edgeMargin of walk/light_sampler.h). walkHitPoint and WalkSurfaces both derive it here, so
+// (edgeMargin of lights/light_sampler.h). walkHitPoint and WalkSurfaces both derive it here, so
 // their points agree.
 struct WalkTriangle {
     glm::vec3 p0, e1, e2, normal;
@@ -60,7 +60,7 @@ inline WalkTriangle walkTriangle(const PreparedInstance& inst, const PreparedPri
 }
 
 // The surface point where a walk ray arriving along `direction` leaves its VPL and the next
-// ray: the hit moved off its triangle's edges (edgeMargin of walk/light_sampler.h), so that
+// ray: the hit moved off its triangle's edges (edgeMargin of lights/light_sampler.h), so that
 // the next ray does not start in a neighbouring wall's plane and the VPL's shadow map does not
 // clip that wall away; its normals turned to the side the light arrives from, since both faces
 // reflect (conventions.md §1). Every walk takes its hits through this or through WalkSurfaces, which

@@ -10,8 +10,8 @@
 #include <thread>
 #include <unordered_map>
 
-#include "reference/camera_rays.h"
 #include "sampling/point_set.h"
+#include "scene/camera_rays.h"
 
 namespace irad {
 namespace {

@@ -69,7 +69,7 @@
 #include <vector>
 
 #include "irad/renderer.h"
-#include "render/camera_setup.h"
+#include "scene/camera_setup.h"
 #include "walk/quasi_random_walk.h"
 
 namespace irad {

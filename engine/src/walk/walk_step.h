@@ -6,10 +6,10 @@
 
 #include <algorithm>
 
+#include "lights/light_sampler.h"
+#include "scene/ray_scene.h"
 #include "scene/scene_geometry.h"
-#include "walk/light_sampler.h"
 #include "walk/quasi_random_walk.h"
-#include "walk/ray_scene.h"
 
 namespace irad {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "walk/light_sampler.h"
+#include "lights/light_sampler.h"
 #include "walk/quasi_random_walk.h"
 
 namespace irad {

@@ -11,9 +11,9 @@
 #include <glm/glm.hpp>
 #include <vector>
 
+#include "lights/light_sampler.h"
+#include "scene/ray_scene.h"
 #include "scene/scene_geometry.h"
-#include "walk/light_sampler.h"
-#include "walk/ray_scene.h"
 
 namespace irad {
 
