@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
-"""Writes samples/images/animate_strip.png: six frames of `irad animate` on
+"""Writes docs/images/animate_strip.png: six frames of `irad animate` on
 builtin:animated-cornell-box side by side (t = 0.5, 1.25, 2, 2.75, 3.5 s and 4 s), each the
 superposition of the last H = l_max frames at 24 fps, M = 32 paths per frame, 192 x 192.
 Standard library only (the PNGs irad writes are read and the strip written with zlib).
 
-    python3 samples/images/make_animate_strip.py [build/bin/irad]
+    python3 docs/images/make_animate_strip.py [build/bin/irad]
 """
 import struct
 import subprocess
