@@ -6,7 +6,7 @@
 #
 #   tests/extremes/placement_table.sh [BUILD_DIR]   (default build/; build it first)
 #
-# References come from `irad reference` (cached by content hash, see the README): the Cornell box
+# References come from `irad reference` (cached by content hash, see docs/cli.md): the Cornell box
 # at 256^2 x 4096 spp and the door scene at 128^2 x 4096 spp; rendering them the first time takes
 # ~25 and ~5 minutes on a 2-vCPU lavapipe machine, every render after that seconds.
 set -euo pipefail
