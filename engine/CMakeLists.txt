@@ -56,7 +56,7 @@ irad_hash_sources(irad_engine_version.h IRAD_ENGINE_CODE_HASH "" 12 ${IRAD_ENGIN
 # keys cached references: the reference folder and the folders below it, which are all it may
 # include (tests/check_layers.py enforces the order), with the public headers.
 set(IRAD_REFERENCE_CODE)
-foreach(folder image sampling scene lights reference)
+foreach(folder util image sampling scene lights reference)
   file(GLOB_RECURSE found CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${folder}/*.cpp
        ${CMAKE_CURRENT_SOURCE_DIR}/src/${folder}/*.h)
   list(APPEND IRAD_REFERENCE_CODE ${found})

@@ -4,4 +4,5 @@ irad_embed_spirv(TARGET irad_shaders SHADERS
   gbuffer.vert gbuffer_plain.frag gbuffer_textured.frag
   gbuffer_plain_specular.frag gbuffer_textured_specular.frag
   fullscreen.vert shade.frag
-  resolve.comp part_readback.comp)
+  resolve.comp part_readback.comp
+  INCLUDE_DIRS ${PROJECT_SOURCE_DIR}/engine/src/render)

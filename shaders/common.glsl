@@ -1,4 +1,5 @@
-// Data shared between the C++ side (render/gpu_types.h) and the shaders; std430 layouts.
+// What the shaders share: constants, the records of render/gpu_structs.h (written once for C++
+// and GLSL), and the shadow maps' frame.
 
 const float kPi = 3.14159265358979323846;
 
@@ -8,14 +9,7 @@ const uint kPoint = 1u;
 const uint kSpot = 2u;
 const uint kDirectional = 3u;
 
-struct GpuVpl {
-    vec4 position;   // xyz; directional: the origin of its orthographic map
-    vec4 axis;       // xyz: surface normal, spot or directional direction, point +Z
-    vec4 tangent;    // xyz: frame of the shadow map; w: cos inner cone
-    vec4 bitangent;  // xyz; w: cos outer cone
-    vec4 power;      // rgb: P (surface), I (point, spot), E (directional)
-    uvec4 info;      // kind, shadow slot, double-sided, unused
-};
+#include "gpu_structs.h"
 
 // The frame a VPL's shadow map is rendered and looked up in: an orthonormal basis t, b around
 // the unit axis n (Duff et al. 2017, "Building an Orthonormal Basis, Revisited"). vpl_setup.comp
@@ -28,14 +22,3 @@ void shadowBasis(vec3 n, out vec3 t, out vec3 b) {
     b = vec3(c, s + n.y * n.y * a, -n.y);
 }
 
-struct CameraData {
-    mat4 clipFromWorld;  // with this pass's sub-pixel jitter
-    vec4 position;
-};
-
-struct MaterialData {
-    vec4 baseColor;  // rgb; a: metallic
-    vec4 emissive;   // rgb: emissive * strength; a: 1 if double-sided
-    uvec4 textures;  // base colour, metallic-roughness, emissive present (0/1)
-    vec4 specular;   // x: roughness factor (read by the glTF BRDF's G-buffer only)
-};

@@ -7,13 +7,6 @@
 // the shadow and shading passes read, pass by pass.
 layout(local_size_x = 64) in;
 
-struct VplInput {
-    vec4 position;  // xyz; w: kind
-    vec4 axis;      // xyz: normal or light direction; w: 1 if double-sided
-    vec4 power;     // rgb
-    vec4 cone;      // x: cos inner, y: cos outer
-};
-
 layout(std430, set = 0, binding = 0) readonly buffer Inputs { VplInput inputs[]; };
 layout(std430, set = 0, binding = 1) writeonly buffer Outputs { GpuVpl outputs[]; };
 

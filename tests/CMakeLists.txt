@@ -7,10 +7,25 @@ include(GoogleTest)
 # (gtest_discover_tests passes only one ENVIRONMENT entry, so the paths are compiled in.)
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/output)
 
+# Labels select tests by what they need: `cpu` runs on the CPU alone (no Vulkan device; these
+# also run under the sanitizers, .ci/sanitize), `cli` runs the sample executables, `gpu` renders
+# with Vulkan. `ctest -L cpu` runs the first kind; the target irad_cpu_tests builds them.
+set(IRAD_CPU_TESTS test_gltf test_gltf_extremes test_walk test_walk_surfaces test_sampling test_image test_reference
+    test_animation)
+add_custom_target(irad_cpu_tests)
+
 # One executable per test_*.cpp; each gtest case becomes a CTest test.
 file(GLOB IRAD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${IRAD_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
+  if(name IN_LIST IRAD_CPU_TESTS)
+    set(label cpu)
+    add_dependencies(irad_cpu_tests ${name})
+  elseif(name MATCHES "^test_cli")
+    set(label cli)
+  else()
+    set(label gpu)
+  endif()
   add_executable(${name} ${src} test_support.cpp)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/engine/src ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE irad::engine glm::glm embree OpenEXR::OpenEXR GTest::gtest_main)
@@ -19,7 +34,7 @@ foreach(src ${IRAD_TEST_SOURCES})
     IRAD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     IRAD_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output"
     IRAD_BIN_PATH="${PROJECT_BINARY_DIR}/bin/irad")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "IRAD_VALIDATION=1")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "IRAD_VALIDATION=1" LABELS ${label})
   # The CLI tests (test_cli*.cpp) run the sample executable.
   if(TARGET irad AND name MATCHES "^test_cli")
     add_dependencies(${name} irad)
@@ -39,7 +54,7 @@ include(consumer/ConsumerTests.cmake)
 # messenger): any validation error, or a black image, fails it.
 if(TARGET irad_host_sample)
   add_test(NAME HostSample COMMAND irad_host_sample ${CMAKE_CURRENT_BINARY_DIR}/output/host.exr)
-  set_tests_properties(HostSample PROPERTIES ENVIRONMENT "IRAD_VALIDATION=1")
+  set_tests_properties(HostSample PROPERTIES ENVIRONMENT "IRAD_VALIDATION=1" LABELS cli)
 endif()
 
 # The Slurm example (examples/slurm/render.sbatch) end to end on a single-node cluster that the

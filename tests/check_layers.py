@@ -3,13 +3,13 @@
 
 engine/src/ is layered as the pipeline runs, lowest first (docs/design.md):
 
-    image -> sampling -> scene -> lights -> reference -> walk -> vk -> render -> session
+    util -> image -> sampling -> scene -> lights -> reference -> walk -> vk -> render -> session
 
 A file in one folder may include headers of its own folder and of the folders below it, never
 above it (so no two folders include each other). The reference path tracer sits below the walk
 and the GPU, so that a hash of it and the folders below it (engine/CMakeLists.txt) keys the
 reference cache without a hand-kept list of files. The public headers (engine/include/irad/)
-include only public headers. Outside engine/ and tests/, no file includes a header of
+include only public headers. Outside engine/, tests/ and shaders/ (the engine's GLSL), no file includes a header of
 engine/src/ and no CMakeLists.txt names engine/src: programs use the public API alone.
 
 Usage: check_layers.py REPOSITORY_ROOT. Prints each violation and exits 1 if there is any.
@@ -18,7 +18,7 @@ import os
 import re
 import sys
 
-LAYERS = ["image", "sampling", "scene", "lights", "reference", "walk", "vk", "render", "session"]
+LAYERS = ["util", "image", "sampling", "scene", "lights", "reference", "walk", "vk", "render", "session"]
 RANK = {folder: rank for rank, folder in enumerate(LAYERS)}
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"')
 SOURCE_SUFFIXES = (".h", ".hpp", ".cpp", ".cc")
@@ -64,7 +64,7 @@ def check_outside(repo, problems):
     src = os.path.join(repo, "engine", "src")
     private = {d for d in os.listdir(src) if os.path.isdir(os.path.join(src, d))}
     for top in sorted(os.listdir(repo)):
-        if top in ("engine", "tests") or top.startswith(".") or top == "build" or top.startswith("build-"):
+        if top in ("engine", "shaders", "tests") or top.startswith(".") or top == "build" or top.startswith("build-"):
             continue
         base = os.path.join(repo, top)
         for path in sources_under(base) if os.path.isdir(base) else [base]:

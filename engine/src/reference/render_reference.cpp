@@ -3,10 +3,10 @@
 // pixel index), so the image does not depend on which thread rendered which row.
 #include <algorithm>
 #include <atomic>
-#include <thread>
 #include <vector>
 
 #include "irad/reference.h"
+#include "util/parallel.h"
 #include "reference_version.h"
 #include "reference/area_lights.h"
 #include "reference/path_tracer.h"
@@ -72,26 +72,20 @@ Result<Image> renderReference(const Scene& scene, const ReferenceSettings& setti
     CameraRays cameraRays(*camera, settings.width, settings.height);
 
     Image image(settings.width, settings.height);
-    std::atomic<uint32_t> nextRow{0};
+    ChunkQueue rows(settings.height, 1);
     // Counted per pixel over all threads: a row of a converged reference can take seconds, and
     // progress counted in rows would sit at 0 % for all that time.
     std::atomic<uint64_t> pixelsDone{0};
     const double pixelCount = double(settings.width) * double(settings.height);
-    auto renderRows = [&](bool reportsProgress) {
-        for (uint32_t y; (y = nextRow.fetch_add(1)) < settings.height;) {
+    runOnThreads(std::min(threadCount(settings.threads), settings.height), [&](unsigned worker) {
+        for (uint64_t y, end; rows.take(y, end);) {
             for (uint32_t x = 0; x < settings.width; ++x) {
-                renderPixel(tracer, cameraRays, settings, x, y, image.pixel(x, y));
+                renderPixel(tracer, cameraRays, settings, x, uint32_t(y), image.pixel(x, uint32_t(y)));
                 const uint64_t done = pixelsDone.fetch_add(1, std::memory_order_relaxed) + 1;
-                if (reportsProgress && progress) progress(double(done) / pixelCount);
+                if (worker == 0 && progress) progress(double(done) / pixelCount);
             }
         }
-    };
-    unsigned threads = settings.threads ? settings.threads : std::max(1u, std::thread::hardware_concurrency());
-    threads = std::min(threads, settings.height);
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(renderRows, false);
-    renderRows(true);  // the calling thread works too, and is the one that reports progress
-    for (std::thread& t : pool) t.join();
+    });
     if (progress) progress(1.0);
     return image;
 }

@@ -1,4 +1,4 @@
-// C++ mirrors of the std430 structs in shaders/common.glsl.
+// The GPU records in C++ (render/gpu_structs.h, shared with the shaders), in namespace irad.
 #pragma once
 
 #include <cstdint>
@@ -6,37 +6,21 @@
 
 namespace irad {
 
-struct GpuVpl {
-    glm::vec4 position;
-    glm::vec4 axis;
-    glm::vec4 tangent;    // w: cos inner cone
-    glm::vec4 bitangent;  // w: cos outer cone
-    glm::vec4 power;
-    glm::uvec4 info;      // kind, shadow slot, double-sided, unused
-};
-static_assert(sizeof(GpuVpl) == 96, "GpuVpl must match common.glsl");
+namespace gpu {
+using vec4 = glm::vec4;
+using uvec4 = glm::uvec4;
+using mat4 = glm::mat4;
+#include "render/gpu_structs.h"
+}  // namespace gpu
 
-// The walk's VPL as uploaded; vpl_setup.comp expands it into a GpuVpl.
-struct VplInput {
-    glm::vec4 position;  // w: kind
-    glm::vec4 axis;      // w: 1 if double-sided
-    glm::vec4 power;
-    glm::vec4 cone;      // x: cos inner, y: cos outer
-};
-static_assert(sizeof(VplInput) == 64, "VplInput must match vpl_setup.comp");
+using gpu::CameraData;
+using gpu::GpuVpl;
+using gpu::MaterialData;
+using gpu::VplInput;
 
-struct CameraData {
-    glm::mat4 clipFromWorld;
-    glm::vec4 position;
-};
-static_assert(sizeof(CameraData) == 80, "CameraData must match common.glsl");
-
-struct MaterialData {
-    glm::vec4 baseColor;  // a: metallic
-    glm::vec4 emissive;   // a: double-sided
-    glm::uvec4 textures;
-    glm::vec4 specular;   // x: roughness factor (read by the glTF BRDF's G-buffer only)
-};
-static_assert(sizeof(MaterialData) == 64, "MaterialData must match common.glsl");
+static_assert(sizeof(GpuVpl) == 96, "GpuVpl: six vec4s, as std430 and std140 lay them out");
+static_assert(sizeof(VplInput) == 64, "VplInput: four vec4s");
+static_assert(sizeof(CameraData) == 80, "CameraData: a mat4 and a vec4");
+static_assert(sizeof(MaterialData) == 64, "MaterialData: four vec4s");
 
 }  // namespace irad

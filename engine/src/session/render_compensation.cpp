@@ -5,7 +5,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <thread>
 #include <vector>
 
 #include "irad/reference.h"
@@ -18,6 +17,7 @@
 #include "scene/ray_scene.h"
 #include "scene/scene_geometry.h"
 #include "session/clamp_compensation.h"
+#include "util/parallel.h"
 #include "walk/quasi_random_walk.h"
 #include "walk/vpl_placement.h"
 
@@ -66,10 +66,12 @@ Result<Image> renderClampCompensation(const Scene& scene, const RenderSettings& 
     CameraRays cameraRays(*camera, settings.width, settings.height);
 
     CompensationCounters counters;
-    std::atomic<uint32_t> nextRow{0}, rowsDone{0};
+    ChunkQueue rows(settings.height, 1);
+    std::atomic<uint32_t> rowsDone{0};
     const uint32_t spp = compensation.samplesPerPixel;
-    auto renderRows = [&](bool reportsProgress) {
-        for (uint32_t y; (y = nextRow.fetch_add(1)) < settings.height;) {
+    runOnThreads(std::min(threadCount(compensation.threads), settings.height), [&](unsigned worker) {
+        for (uint64_t row, end; rows.take(row, end);) {
+            const uint32_t y = uint32_t(row);
             for (uint32_t x = 0; x < settings.width; ++x) {
                 uint64_t pixel = uint64_t(y) * settings.width + x;
                 Pcg32 rng(hashCombine(compensation.seed, pixel), pixel);
@@ -84,15 +86,9 @@ Result<Image> renderClampCompensation(const Scene& scene, const RenderSettings& 
                 for (int c = 0; c < 3; ++c) p[c] = float(sum[c] / spp);
             }
             uint32_t done = rowsDone.fetch_add(1) + 1;
-            if (reportsProgress && progress) progress(double(done) / settings.height);
+            if (worker == 0 && progress) progress(double(done) / settings.height);
         }
-    };
-    unsigned threads = compensation.threads ? compensation.threads : std::max(1u, std::thread::hardware_concurrency());
-    threads = std::min(threads, settings.height);
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(renderRows, false);
-    renderRows(true);
-    for (std::thread& t : pool) t.join();
+    });
     if (progress) progress(1.0);
     local.gatherRays = counters.gatherRays;
     local.gatherHits = counters.gatherHits;

@@ -5,10 +5,10 @@
 // as the accumulation's emission weight 1/P does. Rows go to the threads through an atomic
 // counter; each pixel's sum runs in one fixed order, so the image does not depend on them.
 #include "irad/visibility_oracle.h"
+#include "util/parallel.h"
 
 #include <algorithm>
 #include <atomic>
-#include <thread>
 #include <vector>
 
 #include "irad/session.h"
@@ -123,20 +123,15 @@ Result<Image> renderVisibilityOracle(const RenderSession& session, const OracleS
     Oracle oracle(s, **rays);
     const uint32_t width = s.settings.width, height = s.settings.height;
     Image image(width, height);
-    std::atomic<uint32_t> nextRow{0}, rowsDone{0};
-    auto renderRows = [&](bool reportsProgress) {
-        for (uint32_t y; (y = nextRow.fetch_add(1)) < height;) {
-            for (uint32_t x = 0; x < width; ++x) oracle.renderPixel(x, y, image.pixel(x, y));
+    ChunkQueue rows(height, 1);
+    std::atomic<uint32_t> rowsDone{0};
+    runOnThreads(std::min(threadCount(settings.threads), height), [&](unsigned worker) {
+        for (uint64_t y, end; rows.take(y, end);) {
+            for (uint32_t x = 0; x < width; ++x) oracle.renderPixel(x, uint32_t(y), image.pixel(x, uint32_t(y)));
             uint32_t done = rowsDone.fetch_add(1) + 1;
-            if (reportsProgress && progress) progress(double(done) / height);
+            if (worker == 0 && progress) progress(double(done) / height);
         }
-    };
-    unsigned threads = settings.threads ? settings.threads : std::max(1u, std::thread::hardware_concurrency());
-    threads = std::min(threads, height);
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(renderRows, false);
-    renderRows(true);
-    for (std::thread& t : pool) t.join();
+    });
     if (progress) progress(1.0);
     return image;
 }

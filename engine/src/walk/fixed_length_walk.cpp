@@ -1,10 +1,10 @@
+#include "util/parallel.h"
 #include "walk/fixed_length_walk.h"
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <thread>
 
 #include "sampling/point_set.h"
 #include "walk/walk_step.h"
@@ -95,22 +95,16 @@ WalkResult fixedLengthWalk(const SceneGeometry& geometry, const RayScene& rays, 
     slots.paths = settings.paths;
     slots.vpls.resize(size_t(levels) * settings.paths);
     slots.used.assign(slots.vpls.size(), 0);
-    unsigned threads = settings.threads ? settings.threads : std::max(1u, std::thread::hardware_concurrency());
-    threads = unsigned(std::min<uint64_t>(threads, (settings.paths + 31) / 32));
-    std::atomic<uint64_t> next{0}, traced{0};
     const uint64_t chunk = 32;
-    auto worker = [&] {
+    const unsigned threads = unsigned(std::min<uint64_t>(threadCount(settings.threads), (settings.paths + chunk - 1) / chunk));
+    ChunkQueue paths(settings.paths, chunk);
+    std::atomic<uint64_t> traced{0};
+    runOnThreads(threads, [&](unsigned) {
         uint64_t local = 0;
-        for (uint64_t begin; (begin = next.fetch_add(chunk)) < settings.paths;) {
-            uint64_t end = std::min<uint64_t>(settings.paths, begin + chunk);
+        for (uint64_t begin, end; paths.take(begin, end);)
             for (uint64_t i = begin; i < end; ++i) local += tracePath(i, settings, geometry, rays, lights, *points, slots);
-        }
         traced += local;
-    };
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
-    worker();
-    for (std::thread& t : pool) t.join();
+    });
     result.raysTraced = traced;
 
     result.vplsAtLevel.assign(size_t(levels), 0);

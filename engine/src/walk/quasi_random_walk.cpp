@@ -1,3 +1,4 @@
+#include "util/parallel.h"
 #include "walk/quasi_random_walk.h"
 
 #include <algorithm>
@@ -7,7 +8,6 @@
 #include <cstddef>
 #include <new>
 #include <optional>
-#include <thread>
 #include <type_traits>
 
 #include "sampling/point_set.h"
@@ -258,21 +258,17 @@ WalkResult quasiRandomWalk(const SceneGeometry& geometry, const RayScene& rays, 
     SlotTable table = makeSlots(schedule, settings.paths, result.vpls);
     uint64_t expectedRays = 0;  // one per path and level past the first
     for (size_t j = 1; j < schedule.pathsAtLevel.size(); ++j) expectedRays += schedule.pathsAtLevel[j];
-    unsigned threads = settings.threads ? settings.threads : std::max(1u, std::thread::hardware_concurrency());
+    const unsigned threads = threadCount(settings.threads);
     std::optional<WalkSurfaces> surfaces;  // built on this thread, saving time on all of them
     if (WalkSurfaces::pay(geometry, expectedRays / threads)) surfaces.emplace(geometry);
-    std::atomic<uint64_t> next{0}, traced{0};
-    auto worker = [&] {
+    ChunkQueue paths(settings.paths, kChunk);
+    std::atomic<uint64_t> traced{0};
+    runOnThreads(threads, [&](unsigned) {
         Walk walk{geometry, rays, lights, *points, schedule, surfaces ? &*surfaces : nullptr, table};
         uint64_t local = 0;
-        for (uint64_t begin; (begin = next.fetch_add(kChunk)) < settings.paths;)
-            local += walk.traceChunk(begin, std::min<uint64_t>(settings.paths, begin + kChunk));
+        for (uint64_t begin, end; paths.take(begin, end);) local += walk.traceChunk(begin, end);
         traced += local;
-    };
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
-    worker();
-    for (std::thread& t : pool) t.join();
+    });
     result.raysTraced = traced;
 
     // Punctual VPLs count at level 0; their intensities stay out of the surface power sums.

@@ -1,3 +1,4 @@
+#include "util/parallel.h"
 #include "walk/vpl_placement.h"
 
 #include <algorithm>
@@ -7,7 +8,6 @@
 #include <cmath>
 #include <numeric>
 #include <sstream>
-#include <thread>
 #include <unordered_map>
 
 #include "sampling/point_set.h"
@@ -36,22 +36,6 @@ std::string format(double v, int precision = 3) {
 
 // Independent seeds per salt: SplitMix64 along the golden-ratio sequence from the seed.
 uint64_t mixSeed(uint64_t seed, uint64_t salt) { return splitMix64(seed + 0x9e3779b97f4a7c15ULL * salt); }
-
-// Runs fn(i) for i < n on `threads` threads, in chunks taken in order; fn must only write to
-// slot i of its outputs, so the result does not depend on the thread count.
-template <class Fn>
-void parallelFor(size_t n, unsigned threads, Fn fn) {
-    std::atomic<size_t> next{0};
-    const size_t chunk = 64;
-    auto worker = [&] {
-        for (size_t begin; (begin = next.fetch_add(chunk)) < n;)
-            for (size_t i = begin, end = std::min(n, begin + chunk); i < end; ++i) fn(i);
-    };
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
-    worker();
-    for (std::thread& t : pool) t.join();
-}
 
 // A camera-visible point: the first hit of a primary ray, its normals turned to the camera.
 struct ViewPoint {
@@ -318,7 +302,7 @@ void prune(const RayScene& rays, const std::vector<ViewPoint>& points, const Pla
     std::vector<Vpl>& vpls = r.walk.vpls;
     std::vector<uint8_t> received(vpls.size(), 0);
     std::vector<uint64_t> traced(vpls.size(), 0);
-    parallelFor(vpls.size(), threads, [&](size_t i) {
+    parallelFor(vpls.size(), 64, threads, [&](uint64_t i) {
         CandidateView cv = viewOf(rays, points, vpls[i], nullptr, false, true, 0, maxG, radius, traced[i]);
         received[i] = cv.anyReceiver;
     });
@@ -395,7 +379,7 @@ void view(const SceneGeometry& geometry, const RayScene& rays, const WalkSetting
     std::vector<CandidateView> lightView(walkVpls.size());
     {
         std::vector<uint64_t> traced(walkVpls.size(), 0);
-        parallelFor(walkVpls.size(), threads, [&](size_t i) {
+        parallelFor(walkVpls.size(), 64, threads, [&](uint64_t i) {
             bool weighted = cameraPaths > 0 && walkVpls[i].kind == VplKind::Surface && walkVpls[i].level >= 1;
             lightView[i] = viewOf(rays, points, walkVpls[i], nullptr, weighted, false, stride, maxG, radius, traced[i]);
         });
@@ -463,7 +447,7 @@ void view(const SceneGeometry& geometry, const RayScene& rays, const WalkSetting
         for (size_t i = 0; i < m; i += stride) subset.push_back(points[i]);
         gatherView.resize(gw.vpls.size());
         std::vector<uint64_t> traced(gw.vpls.size(), 0);
-        parallelFor(gw.vpls.size(), threads, [&](size_t i) {
+        parallelFor(gw.vpls.size(), 64, threads, [&](uint64_t i) {
             const Vpl& v = gw.vpls[i];
             if (v.kind != VplKind::Surface || v.level + 2 > levels) return;
             gatherView[i] = viewOf(rays, subset, v, nullptr, v.level >= 1, false, 1, maxG, radius, traced[i]);
@@ -581,7 +565,7 @@ void view(const SceneGeometry& geometry, const RayScene& rays, const WalkSetting
             Pcg32 rng(mixSeed(seed, 0xd1ec), k);
             rotation[k] = {rng.nextDouble(), rng.nextDouble()};
         }
-        parallelFor(cameraPaths, threads, [&](size_t c) {
+        parallelFor(cameraPaths, 64, threads, [&](uint64_t c) {
             CameraCandidate& out = cams[c];
             const ViewPoint& x = points[c % m];
             const uint64_t k = c / m;
@@ -773,7 +757,7 @@ PlacementResult placeVpls(const SceneGeometry& geometry, const RayScene& rays, c
     }
     const uint64_t plainVpls = r.walk.vpls.size();
     Timer timer;
-    const unsigned threads = settings.threads ? settings.threads : std::max(1u, std::thread::hardware_concurrency());
+    const unsigned threads = threadCount(settings.threads);
     const float radius = geometry.radius();
     // The clamp the renderer applies; the contribution estimate always bounds G (a candidate a
     // visible point almost touches would otherwise take all the selection's probability).
