@@ -88,7 +88,7 @@ TEST(LightErrors, SceneWithoutLightIsAClearError) {
     auto image = sharedRenderer().render(scene, small(8, 4, 16));
     ASSERT_FALSE(image.ok());
     EXPECT_EQ(image.message(), "built-in Cornell box: the scene has no light (no punctual light and no emissive "
-                               "surface with non-zero area)");
+                               "surface with non-zero area); an environment map (Scene::environment) can light it");
     // Lights of zero intensity are no light either.
     Light dark;
     dark.intensity = 0.0f;

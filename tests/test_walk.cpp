@@ -145,7 +145,7 @@ std::vector<Vpl> pathByPathWalk(const WalkFixture& f, const WalkSettings& ws, co
     for (uint64_t i = 0; i < ws.paths; ++i) {
         std::array<double, 2> direct = points->directLightSample(i);
         LightPositionSample onLight = f.lights.samplePosition(direct[0], direct[1]);
-        if (onLight.onArea && hasEnergy(onLight.vpl.power)) {
+        if (onLight.perPath && hasEnergy(onLight.vpl.power)) {
             onLight.vpl.power /= float(nj[0]);
             levels[0].push_back(onLight.vpl);
         }

@@ -9,7 +9,8 @@
 //   A direction below the geometric surface (possible around a shading normal) ends the path,
 //   as it ends the light paths of the walk.
 // - Emission Le leaves the front face only, or both faces of a doubleSided material; the
-//   camera sees the emitters' Le directly. Background radiance is 0.
+//   camera sees the emitters' Le directly. Background radiance is 0, or the environment map's
+//   (Scene::environment), which also lights the scene.
 // - Point and spot lights have intensity I = color * intensity (W/sr), spots the smooth
 //   KHR_lights_punctual falloff; a directional light gives irradiance E = color * intensity
 //   to a surface facing it, along Light::direction (where the light travels).

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "irad/environment.h"
 #include "irad/result.h"
 
 namespace irad {
@@ -123,6 +124,9 @@ struct Scene {
     // renderers draw the scene as it is (the rest pose), poseScene(scene, t) moves it to time t.
     std::vector<SceneNode> nodes;
     std::vector<Animation> animations;
+    // Radiance from infinitely far away (irad/environment.h): lights the scene and is what the
+    // camera sees where no geometry is hit. Not present (0 x 0) by default: background 0.
+    EnvironmentMap environment;
 };
 
 // Reads a glTF 2.0 file (.gltf or .glb) with all nodes of the default scene instanced.

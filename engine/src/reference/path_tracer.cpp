@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "environment/environment_light.h"
 #include "render/brdf_model.h"
 #include "walk/light_sampler.h"
 
@@ -153,6 +154,30 @@ glm::vec3 PathTracer::punctualLightAt(const Vertex& x, const PunctualLight& ligh
     return reflectance(x, wi) * light.intensity * (falloff * glm::dot(x.shadingNormal, wi) / distance2);
 }
 
+// One direction from the environment's importance sampling: f L cosX / p, weighted against the
+// chance that x's BSDF sampling picks the same direction and escapes (Veach's power heuristic).
+glm::vec3 PathTracer::sampleEnvironment(const Vertex& x, Pcg32& rng) const {
+    const EnvironmentLight* env = geometry_->environment();
+    if (!env) return glm::vec3(0);
+    double u0 = rng.nextDouble(), u1 = rng.nextDouble();
+    EnvironmentSample e = env->sample(u0, u1);
+    if (!(e.pdf > 0) || !hasEnergy(e.radiance)) return glm::vec3(0);
+    glm::vec3 wi = e.direction;
+    if (!canReceiveFrom(x, wi)) return glm::vec3(0);
+    glm::vec3 from = offsetRayOrigin(x.position, x.geometricNormal, wi, sceneRadius_);
+    if (rays_->occluded(from, wi, INFINITY)) return glm::vec3(0);
+    float cosX = glm::dot(x.shadingNormal, wi);
+    return reflectance(x, wi) * e.radiance * (cosX / e.pdf * powerHeuristic(e.pdf, bsdfPdf(x, wi, cosX)));
+}
+
+// What a BSDF-sampled ray that escapes sees of the environment, weighted against the
+// environment's own sampling of that direction.
+glm::vec3 PathTracer::escapedRadiance(glm::vec3 wi, float bsdfPdfOfWi) const {
+    const EnvironmentLight* env = geometry_->environment();
+    if (!env) return glm::vec3(0);
+    return env->radiance(wi) * powerHeuristic(bsdfPdfOfWi, env->pdf(wi));
+}
+
 // Punctual lights are delta distributions that no cosine sample can hit: each is sampled
 // exactly, at every reflection, with weight 1.
 glm::vec3 PathTracer::punctualLightsAt(const Vertex& x) const {
@@ -173,7 +198,11 @@ float PathTracer::emissionHitWeight(const Vertex& x, float pdf, const RayHit& hi
 PathSample PathTracer::trace(glm::vec3 origin, glm::vec3 direction, Pcg32& rng) const {
     PathSample out;
     RayHit hit = rays_->intersect(origin, direction);
-    if (!hit.hit) return out;
+    if (!hit.hit) {
+        // The camera sees the environment where no geometry is (alpha 0 there).
+        if (const EnvironmentLight* env = geometry_->environment()) out.radiance = env->radiance(direction);
+        return out;
+    }
     out.hitGeometry = true;
     SurfacePoint y = surfaceAt(hit);
     // The emission the camera sees directly: no other strategy can find it.
@@ -191,7 +220,7 @@ PathSample PathTracer::trace(glm::vec3 origin, glm::vec3 direction, Pcg32& rng) 
         } else if (!hasEnergy(x.albedo)) {
             break;
         }
-        out.radiance += throughput * (sampleAreaLight(x, rng) + punctualLightsAt(x));
+        out.radiance += throughput * (sampleAreaLight(x, rng) + punctualLightsAt(x) + sampleEnvironment(x, rng));
 
         glm::vec3 wi;
         float pdf;
@@ -210,7 +239,10 @@ PathSample PathTracer::trace(glm::vec3 origin, glm::vec3 direction, Pcg32& rng) 
             throughput *= x.albedo;
         }
         hit = rays_->intersect(offsetRayOrigin(x.position, x.geometricNormal, wi, sceneRadius_), wi);
-        if (!hit.hit) break;
+        if (!hit.hit) {
+            out.radiance += throughput * escapedRadiance(wi, pdf);
+            break;
+        }
         y = surfaceAt(hit);
         glm::vec3 le = emittedToward(y, wi);
         if (hasEnergy(le)) out.radiance += throughput * le * emissionHitWeight(x, pdf, hit, y);

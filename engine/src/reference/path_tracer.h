@@ -1,8 +1,9 @@
 // The estimator of the reference (SPEC §3): unbiased path tracing of the Lambertian scene of
 // SPEC §1. At every reflection, next-event estimation samples one point on the area lights
-// (by power) and every punctual light exactly; the cosine-sampled continuation also collects
-// the emission it hits. Both strategies see the area lights, so their estimates are combined
-// with the power heuristic (Veach's multiple importance sampling).
+// (by power), every punctual light exactly and one direction of the environment map (by its
+// importance); the cosine-sampled continuation also collects the emission it hits and the
+// environment where it escapes. Both strategies see the area lights and the environment, so
+// their estimates are combined with the power heuristic (Veach's multiple importance sampling).
 //
 // With the glTF BRDF (ReferenceSettings::brdf), the first reflection, the surface the camera
 // sees, reflects with glTF's metallic-roughness BRDF (render/brdf.h), as the renderer's
@@ -35,7 +36,7 @@ public:
     PathTracer(const SceneGeometry& geometry, const RayScene& rays, const AreaLights& areaLights, int maxDepth,
                bool gltfBrdf = false);
 
-    bool hasLight() const { return !areaLights_->empty() || !punctual_.empty(); }
+    bool hasLight() const { return !areaLights_->empty() || !punctual_.empty() || geometry_->environment(); }
 
     // Radiance arriving at `origin` from `direction` (unit), one path's estimate.
     PathSample trace(glm::vec3 origin, glm::vec3 direction, Pcg32& rng) const;
@@ -72,6 +73,8 @@ private:
 
     glm::vec3 sampleAreaLight(const Vertex& x, Pcg32& rng) const;
     glm::vec3 punctualLightsAt(const Vertex& x) const;
+    glm::vec3 sampleEnvironment(const Vertex& x, Pcg32& rng) const;
+    glm::vec3 escapedRadiance(glm::vec3 wi, float bsdfPdfOfWi) const;
     glm::vec3 punctualLightAt(const Vertex& x, const PunctualLight& light) const;
     // The MIS weight of emission found by BSDF sampling from x with solid-angle density pdf.
     float emissionHitWeight(const Vertex& x, float pdf, const RayHit& hit, const SurfacePoint& y) const;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "environment/environment_background.h"
 #include "lights/shadow_frame.h"
 #include "render/brdf_model.h"
 #include "render/camera_setup.h"
@@ -536,6 +537,11 @@ Result<Image> RenderSession::Impl::readback() {
     if (uint32_t bad = resolve->nonFiniteCount())
         return Status::failure(scene.source + ": " + std::to_string(bad) +
                                " pixels came out non-finite (a numerical fault in the renderer; please report it)");
+    if (const EnvironmentLight* env = geometry->environment()) {
+        std::vector<glm::vec2> jitters;
+        for (uint32_t step = 0; step < std::min(done, kMaxJitters); ++step) jitters.push_back(jitterOfStep(cameraOf[step]));
+        addEnvironmentBackground(image, *env, camera, jitters);
+    }
     return image;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "environment/environment_light.h"
 #include "scene/texture_lookup.h"
 
 namespace irad {
@@ -17,6 +18,7 @@ SceneGeometry::SceneGeometry(const Scene& scene) : scene_(&scene) {
     prepareInstances();
     gatherBoundsAndAlbedo();
     gatherEmitters();
+    if (scene.environment.present()) environment_ = std::make_shared<const EnvironmentLight>(scene.environment);
 }
 
 void SceneGeometry::prepareMaterials() {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <glm/glm.hpp>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,8 @@ struct SurfacePoint {
     int material = 0;
 };
 
+class EnvironmentLight;
+
 class SceneGeometry {
 public:
     explicit SceneGeometry(const Scene& scene);
@@ -70,6 +73,8 @@ public:
     // rho-bar of SPEC §2: area-weighted, channel- and texture-averaged, before the clamp.
     double meanAlbedo() const { return meanAlbedo_; }
     size_t triangleCount() const { return triangleCount_; }
+    // The scene's environment map as a light; null when the scene has none.
+    const EnvironmentLight* environment() const { return environment_.get(); }
     bool usesTextures() const { return usesTextures_; }
 
     // Diffuse albedo rho(y) and emitted radiance Le(y) of a material at a texture coordinate.
@@ -102,6 +107,7 @@ private:
     double meanAlbedo_ = 0;
     size_t triangleCount_ = 0;
     bool usesTextures_ = false;
+    std::shared_ptr<const EnvironmentLight> environment_;
 };
 
 glm::mat4 toGlm(const Mat4& m);

@@ -36,7 +36,7 @@ public:
 
     Status validate() const {
         for (Status s : {checkImages(), checkMaterials(), checkMeshes(), checkInstances(), checkLights(),
-                         checkCameras()})
+                         checkCameras(), checkEnvironment()})
             if (!s) return s;
         return checkSomethingEmits();
     }
@@ -205,8 +205,14 @@ private:
         return false;
     }
 
+    Status checkEnvironment() const {
+        if (!scene_.environment.present() && scene_.environment.rgb.empty()) return {};
+        return checkEnvironmentMap(scene_.environment);
+    }
+
     // Runs after the other checks: indices and material references are known to be in range.
     Status checkSomethingEmits() const {
+        if (scene_.environment.present()) return {};  // checkEnvironmentMap: it emits
         for (const Light& light : scene_.lights)
             if (light.intensity * maxComponent(light.color) > 0) return {};
         bool emitterPlaced = false;
@@ -217,7 +223,8 @@ private:
                 emitterPlaced = true;
             }
         if (emitterPlaced) return fail("every emissive surface has zero area");
-        return fail("the scene has no light (no punctual light and no emissive surface with non-zero area)");
+        return fail("the scene has no light (no punctual light and no emissive surface with non-zero area); "
+                    "an environment map (Scene::environment) can light it");
     }
 
     const Scene& scene_;

@@ -27,7 +27,7 @@ uint64_t tracePath(uint64_t i, const FixedWalkSettings& s, const SceneGeometry& 
     const uint64_t x = s.firstPath + i;
     const float m = float(s.paths);
     LightPositionSample onLight = lights.samplePosition(points.sample(x, 0), points.sample(x, 1));
-    if (onLight.onArea && hasEnergy(onLight.vpl.power)) {
+    if (onLight.perPath && hasEnergy(onLight.vpl.power)) {
         onLight.vpl.power /= m;
         slots.at(0, i) = onLight.vpl;
         slots.used[i] = 1;

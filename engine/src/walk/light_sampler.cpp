@@ -1,5 +1,6 @@
 #include "walk/light_sampler.h"
 
+#include "environment/environment_light.h"
 #include "lights/shadow_frame.h"
 
 #include <algorithm>
@@ -170,6 +171,17 @@ LightSampler::LightSampler(const SceneGeometry& geometry) : geometry_(&geometry)
             entries_.push_back(entry);
         }
     }
+    // The environment's flux is what crosses the scene's bounding disk from every direction:
+    // pi R^2 times the integral of L over the sphere.
+    if (const EnvironmentLight* env = geometry.environment()) {
+        EmitterEntry entry;
+        entry.kind = EmitterEntry::Kind::Environment;
+        entry.power = kPi * r * r * env->radianceIntegral();
+        if (entry.power > 0) {
+            entries_.push_back(entry);
+            hasEnvironment_ = true;
+        }
+    }
     for (const EmitterEntry& e : entries_) {
         totalPower_ += e.power;
         cdf_.push_back(totalPower_);
@@ -201,8 +213,9 @@ LightSample LightSampler::sampleLight(double u0, double u1) const {
     // Initialised, not assigned: the point is then written where the sample is (copying the
     // returned point stalled on store forwarding, perf).
     return LightSample{&entry, probability, u0, u1,
-                       entry.kind == EmitterEntry::Kind::Triangle ? sampleTriangle(entry, probability, u0, u1)
-                                                                  : LightPositionSample{}};
+                       entry.kind == EmitterEntry::Kind::Triangle      ? sampleTriangle(entry, probability, u0, u1)
+                       : entry.kind == EmitterEntry::Kind::Environment ? sampleEnvironment(probability, u0, u1)
+                                                                       : LightPositionSample{}};
 }
 
 LightPositionSample LightSampler::samplePosition(double u0, double u1) const { return sampleLight(u0, u1).position; }
@@ -214,7 +227,7 @@ PathStart LightSampler::samplePath(double u0, double u1, double u2, double u3) c
 LightPositionSample LightSampler::sampleTriangle(const EmitterEntry& entry, double pL, double u0, double u1) const {
     LightPositionSample s;
     const EmissiveTriangle& e = geometry_->emitters()[entry.index];
-    s.onArea = true;
+    s.perPath = true;
     s.vpl.kind = VplKind::Surface;
     s.vpl.level = 0;
     s.vpl.position = uniformTriangle(e, u0, u1, entry.edgeMargin);
@@ -226,10 +239,47 @@ LightPositionSample LightSampler::sampleTriangle(const EmitterEntry& entry, doub
     return s;
 }
 
+// Dims (0, 1) choose the direction omega the light comes from, by the map's importance; the
+// level-0 VPL is a directional light along -omega whose irradiance L(omega) / p(omega) (per path,
+// before the walk's 1/N) makes the sum over paths the Monte Carlo estimate of
+// E(x) = integral of L(omega) cos V d omega, as Keller's level-0 VPLs on area lights do.
+LightPositionSample LightSampler::sampleEnvironment(double pL, double u0, double u1) const {
+    LightPositionSample s;
+    const EnvironmentSample e = geometry_->environment()->sample(u0, u1);
+    if (!(e.pdf > 0)) return s;
+    s.perPath = true;
+    s.vpl.kind = VplKind::Directional;
+    s.vpl.level = 0;
+    s.vpl.position = geometry_->center();
+    s.vpl.normal = -e.direction;
+    s.vpl.power = e.radiance * float(1.0 / (pL * double(e.pdf)));
+    return s;
+}
+
+// The path enters through the disk of radius R that faces omega, upstream of the bounding
+// sphere (area-uniform with dims (2, 3)), and carries beta_1 = L(omega) pi R^2 / p(omega): the
+// flux through the disk from omega over the density of choosing it.
+PathStart LightSampler::startFromEnvironment(const LightPositionSample& s, double u2, double u3) const {
+    PathStart p;
+    if (!s.perPath) return p;
+    const double r = geometry_->radius();
+    const glm::vec3 axis = s.vpl.normal;
+    glm::vec3 t, b;
+    orthonormalBasis(axis, t, b);
+    const double radius = r * std::sqrt(u2), phi = 2.0 * kPi * u3;
+    p.valid = true;
+    p.position = geometry_->center() - axis * float(2.0 * r) + float(radius * std::cos(phi)) * t +
+                 float(radius * std::sin(phi)) * b;
+    p.direction = axis;
+    p.throughput = s.vpl.power * float(kPi * r * r);
+    return p;
+}
+
 PathStart LightSampler::startPath(const LightSample& light, double u2, double u3) const {
     PathStart p;
     const EmitterEntry& entry = *light.entry;
     const double pL = light.probability, u0 = light.u0, u1 = light.u1;
+    if (entry.kind == EmitterEntry::Kind::Environment) return startFromEnvironment(light.position, u2, u3);
     if (entry.kind == EmitterEntry::Kind::Triangle) {
         const LightPositionSample& s = light.position;
         glm::vec3 n = s.vpl.normal, t = entry.frontTangent, b = entry.frontBitangent;

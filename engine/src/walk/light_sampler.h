@@ -1,6 +1,8 @@
 // Chooses where light paths start: lights are picked in proportion to their emitted power
 // (SPEC §2), then a point is taken area-uniformly on an emitting triangle (or the punctual
-// light's position) and a direction is drawn as the light emits.
+// light's position) and a direction is drawn as the light emits. The environment map is one
+// more emitter: a direction importance-sampled from the map, and a point on the disk that covers
+// the scene's bounding sphere, upstream of it, as for a directional light.
 #pragma once
 
 #include <algorithm>
@@ -21,8 +23,13 @@ struct PathStart {
 };
 
 struct LightPositionSample {
-    bool onArea = false;  // punctual lights give no per-path level-0 VPL
-    Vpl vpl;              // power = Le(y0) / p(y0); the walk divides by N
+    // Area lights and the environment leave a level-0 VPL per path; punctual lights do not
+    // (punctualVpls gives each one exact VPL).
+    bool perPath = false;
+    // Area lights: a surface VPL, power = Le(y0) / p(y0). The environment: a directional VPL
+    // along -omega, power = L(omega) / p(omega), p including the choice of the emitter. The walk
+    // divides by N.
+    Vpl vpl;
 };
 
 struct EmitterEntry;
@@ -39,8 +46,8 @@ struct LightSample {
 // computed once here, not per path: the level-0 VPL's power of an untextured emitter and the
 // tangent frames of its sides.
 struct EmitterEntry {
-    enum class Kind { Triangle, Punctual } kind = Kind::Triangle;
-    int index = 0;  // into SceneGeometry::emitters() or Scene::lights
+    enum class Kind { Triangle, Punctual, Environment } kind = Kind::Triangle;
+    int index = 0;  // into SceneGeometry::emitters() or Scene::lights (not used by the environment)
     double power = 0;
     double probability = 0;  // power / total
     double edgeMargin = 0;  // triangles: edgeMargin(), computed once rather than per sample
@@ -57,7 +64,8 @@ public:
     bool empty() const { return entries_.empty(); }
     double totalPower() const { return totalPower_; }
     size_t triangleLightCount() const { return triangleLights_; }
-    size_t punctualLightCount() const { return entries_.size() - triangleLights_; }
+    size_t punctualLightCount() const { return entries_.size() - triangleLights_ - (hasEnvironment_ ? 1 : 0); }
+    bool hasEnvironment() const { return hasEnvironment_; }
 
     // dims (0, 1) of a path's point: the light and the point on it (the level-0 VPL of an
     // area light), and the path leaving it with dims (2, 3): startPath(sampleLight(u0, u1), ...)
@@ -75,12 +83,15 @@ private:
     // keeps the low-discrepancy stratification of the coordinate.
     const EmitterEntry& pick(double& u, double& probability) const;
     LightPositionSample sampleTriangle(const EmitterEntry& entry, double probability, double u0, double u1) const;
+    LightPositionSample sampleEnvironment(double probability, double u0, double u1) const;
+    PathStart startFromEnvironment(const LightPositionSample& s, double u2, double u3) const;
 
     const SceneGeometry* geometry_;
     std::vector<EmitterEntry> entries_;
     std::vector<double> cdf_;
     double totalPower_ = 0;
     size_t triangleLights_ = 0;
+    bool hasEnvironment_ = false;
 };
 
 // Light samples and walk hit points are kept off triangle edges (see uniformTriangle in

@@ -136,7 +136,7 @@ struct Walk {
                 direct = lights.samplePosition(d[0], d[1]);
             }
             const LightPositionSample& onLight = shared ? light[k].position : direct;
-            if (onLight.onArea && hasEnergy(onLight.vpl.power)) {
+            if (onLight.perPath && hasEnergy(onLight.vpl.power)) {
                 // Field by field: a copy of the whole VPL followed by a read of its power
                 // stalled on store forwarding (perf).
                 Vpl& vpl = slots[made++];
@@ -144,7 +144,7 @@ struct Walk {
                 vpl.normal = onLight.vpl.normal;
                 vpl.power = onLight.vpl.power * invN0;
                 power += glm::dvec3(vpl.power);
-                vpl.kind = VplKind::Surface;
+                vpl.kind = onLight.vpl.kind;  // surface, or directional from the environment
                 vpl.level = 0;
                 vpl.doubleSided = onLight.vpl.doubleSided;
             }
