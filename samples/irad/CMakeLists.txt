@@ -1,4 +1,4 @@
-add_executable(irad main.cpp cli_args.cpp setting_names.cpp output_files.cpp animate.cpp merge.cpp scene_source.cpp reference_cache.cpp bench.cpp bench_csv.cpp plot.cpp)
+add_executable(irad main.cpp cli_args.cpp environment_option.cpp setting_names.cpp output_files.cpp animate.cpp merge.cpp scene_source.cpp reference_cache.cpp bench.cpp bench_csv.cpp plot.cpp)
 target_link_libraries(irad PRIVATE irad::engine)
 target_compile_options(irad PRIVATE -Wall -Wextra)
 
@@ -7,6 +7,7 @@ target_compile_options(irad PRIVATE -Wall -Wextra)
 file(GLOB IRAD_REFERENCE_CODE CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/engine/include/irad/reference.h
   ${PROJECT_SOURCE_DIR}/engine/src/reference/*.cpp ${PROJECT_SOURCE_DIR}/engine/src/reference/*.h
+  ${PROJECT_SOURCE_DIR}/engine/src/environment/*.cpp ${PROJECT_SOURCE_DIR}/engine/src/environment/*.h
   ${PROJECT_SOURCE_DIR}/engine/src/scene/scene_geometry.* ${PROJECT_SOURCE_DIR}/engine/src/scene/texture_lookup.*
   ${PROJECT_SOURCE_DIR}/engine/src/walk/ray_scene.* ${PROJECT_SOURCE_DIR}/engine/src/walk/light_sampler.*
   ${PROJECT_SOURCE_DIR}/engine/src/render/camera_setup.* ${PROJECT_SOURCE_DIR}/engine/src/render/brdf.h

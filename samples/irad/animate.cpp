@@ -43,6 +43,7 @@ const char* kAnimateUsage =
     "  --sampler S         halton | scrambled | random (default halton; hammersley is a point set,\n"
     "                      not a sequence, and cannot be continued frame after frame)\n"
     "  --seed S --max-bounces B --clamp C --shadow-res R --camera K --batch K  as for 'irad render'\n"
+    "  --environment FILE --environment-strength S  as for 'irad render'\n"
     "  --validation        enable the Vulkan validation layer (also IRAD_VALIDATION=1)\n"
     "  Prints one line per frame (time, VPLs replaced / dropped / in history, instances moved,\n"
     "  the frame's wall time and the time left), then the mean time per frame, l_max, H and M.\n";
@@ -51,7 +52,8 @@ namespace {
 
 // The options animate hands to parseRender unchanged (each takes one value).
 const std::set<std::string> kRenderOptions = {"--width", "--height",     "--sampler", "--seed",  "--max-bounces",
-                                              "--clamp", "--shadow-res", "--camera",  "--batch"};
+                                              "--clamp", "--shadow-res", "--camera",  "--batch",
+                                              "--environment", "--environment-strength"};
 
 std::string positiveNumber(const char* name, float& to, bool zeroAllowed, const std::string& value) {
     float v;
@@ -144,6 +146,7 @@ std::string parseAnimate(const std::vector<std::string>& args, AnimateOptions& o
     bool renderHelp = false;
     if (std::string e = parseRender(renderArgs, render, renderHelp); !e.empty()) return e;
     d.render = render.settings;
+    out.environment = render.environment;
     if (d.render.sampler == SamplerKind::Hammersley)
         return "--sampler hammersley is a point set, not a sequence: animate needs halton, scrambled or random";
     if (positionals.size() > 1) return "animate takes one scene, got '" + positionals[1] + "' too";
@@ -172,6 +175,7 @@ int runAnimate(const std::vector<std::string>& args) {
     if (std::string e = outputWriteError(outputs); !e.empty()) return report(1, e);
     auto scene = loadScene(opt.scene);
     if (!scene) return report(1, scene.message());
+    if (Status s = attachEnvironment(*scene, opt.environment); !s) return report(1, s.message());
     if (!isAnimated(*scene))
         std::fprintf(stderr, "animate: %s has no animation; every frame shows the same scene\n",
                      sceneDisplayName(opt.scene).c_str());

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "environment_option.h"
 #include "irad/dynamic.h"
 
 namespace irad::cli {
@@ -23,6 +24,7 @@ struct AnimateOptions {
     // frames shows it: rendering starts F - 1 frames before a, to fill the history.
     uint32_t firstFrame = 0, endFrame = 0;  // endFrame 0: all frames
     bool validation = false;
+    EnvironmentOption environment;  // as for render
     DynamicSettings settings;  // render.*, pathsPerFrame (M, default 16), framesOfHistory (H, 0: l_max)
 };
 

@@ -64,6 +64,7 @@ const char* kRenderUsage =
     "                      of this scene, kept in the cache directory; see 'irad bench --help')\n"
     "  --shard k/K         render only shard k (0 <= k < K) of K into -o PART.exr, for 'irad merge'\n"
     "                      (docs/cluster.md)\n"
+    IRAD_ENVIRONMENT_USAGE
     "  --validation        enable the Vulkan validation layer (also IRAD_VALIDATION=1)\n";
 
 const char* kReferenceUsage =
@@ -74,6 +75,7 @@ const char* kReferenceUsage =
     "  --brdf B            camera-visible surface's BRDF: auto (default) | diffuse | gltf\n"
     "  --camera K --seed S --threads T\n"
     "  --time T            pose an animated scene at T seconds first (default: as loaded, the rest pose)\n"
+    IRAD_ENVIRONMENT_USAGE
     "  --no-cache          neither read nor store the cache\n"
     "  The image is cached by a content hash of (scene data, size, spp, max bounces, BRDF, camera, seed,\n"
     "  reference code version) in $IRAD_CACHE_DIR, else $XDG_CACHE_HOME/irad, else ~/.cache/irad;\n"
@@ -227,6 +229,7 @@ std::string parseRender(const std::vector<std::string>& args, RenderOptions& out
          }},
     };
     for (auto& [name, handler] : tradeOffOptions(s)) options[name] = chosen(name, handler);
+    addEnvironmentOptions(options, out.environment);
     std::map<std::string, std::function<void()>> flags{{"--validation", [&] { out.validation = true; }}};
     std::vector<std::string> positionals;
     if (std::string e = walkArgs(args, options, flags, positionals, help); !e.empty() || help) return e;
@@ -246,8 +249,11 @@ std::string parseRender(const std::vector<std::string>& args, RenderOptions& out
         return "--shard writes a part, not an image: give --png to 'irad merge' instead";
     if (out.shard && out.compensateSpp > 0)
         return "--shard cannot be combined with --compensate (the compensation is not split into parts)";
+    if (out.shard && !out.environment.file.empty())
+        return "--shard cannot be combined with --environment (the sky the camera sees is added to the whole "
+               "image, not split into parts)";
     if (!outputGiven) out.output = defaultOutputFor(out.scene);
-    return {};
+    return checkEnvironmentOption(out.environment);
 }
 
 std::string parseReference(const std::vector<std::string>& args, ReferenceOptions& out, bool& help) {
@@ -270,13 +276,14 @@ std::string parseReference(const std::vector<std::string>& args, ReferenceOption
              return std::string();
          }},
     };
+    addEnvironmentOptions(options, out.environment);
     std::map<std::string, std::function<void()>> flags{{"--no-cache", [&] { out.useCache = false; }}};
     std::vector<std::string> positionals;
     if (std::string e = walkArgs(args, options, flags, positionals, help); !e.empty() || help) return e;
     if (positionals.size() > 1) return "reference takes one scene, got '" + positionals[1] + "' too";
     if (!positionals.empty()) out.scene = positionals[0];
     if (out.output.empty()) return "reference needs -o OUT.exr";
-    return {};
+    return checkEnvironmentOption(out.environment);
 }
 
 std::string parseCompare(const std::vector<std::string>& args, CompareOptions& out, bool& help) {

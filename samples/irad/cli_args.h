@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bench.h"
+#include "environment_option.h"
 
 #include "irad/reference.h"
 #include "irad/renderer.h"
@@ -33,6 +34,7 @@ struct RenderOptions {
     std::string oracle;
     // --shard k/K: render only shard k of K into a part file for `irad merge` (irad/shard.h).
     std::optional<Shard> shard;
+    EnvironmentOption environment;  // --environment FILE, --environment-strength S
 };
 
 struct ReferenceOptions {
@@ -42,6 +44,7 @@ struct ReferenceOptions {
     bool useCache = true;
     std::optional<double> time;  // --time: pose the scene at this time first (irad/animation.h)
     ReferenceSettings settings;
+    EnvironmentOption environment;
 };
 
 struct CompareOptions {

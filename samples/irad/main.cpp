@@ -183,6 +183,7 @@ int runRender(const std::vector<std::string>& args) {
     auto loadStart = std::chrono::steady_clock::now();
     auto scene = loadScene(opt.scene);
     if (!scene) return fail(scene.message());
+    if (Status s = attachEnvironment(*scene, opt.environment); !s) return fail(s.message());
     double loadSeconds = secondsSince(loadStart);
     if (opt.targetError)
         if (Status s = applyTargetError(opt, *scene); !s) return fail(s.message());
@@ -233,6 +234,7 @@ int runReference(const std::vector<std::string>& args) {
     if (int code = checkOutputs({{"-o", opt.output, ".exr"}}, "reference")) return code;
     auto scene = loadScene(opt.scene);
     if (!scene) return fail(scene.message());
+    if (Status s = attachEnvironment(*scene, opt.environment); !s) return fail(s.message());
     if (opt.time)
         if (Status s = poseScene(*scene, *opt.time); !s) return fail(s.message());
     cli::ProgressBar bar;

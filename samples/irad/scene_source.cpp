@@ -113,6 +113,12 @@ uint64_t sceneContentHash(const Scene& scene) {
         h.f32(c.yfov);
         if (c.projection == Projection::Orthographic) h.text("orthographic").f32(c.ymag).f32(c.xmag);
     }
+    // Only when there is one, so that a scene without an environment keeps the hash it had.
+    if (scene.environment.present()) {
+        h.text("environment").u64(scene.environment.width).u64(scene.environment.height);
+        addArray(h, scene.environment.rgb);
+        h.f32(scene.environment.strength);
+    }
     return h.digest();
 }
 

@@ -17,7 +17,8 @@ Result<Scene> loadScene(const std::string& name);
 std::string sceneDisplayName(const std::string& name);
 
 // 64-bit hash of everything in the scene that the image depends on: meshes (positions, normals,
-// UVs, indices, material indices), instances, materials, texture images, lights and cameras.
+// UVs, indices, material indices), instances, materials, texture images, lights, cameras and
+// the environment map.
 // Names and Scene::source are left out, so a renamed file hashes the same.
 uint64_t sceneContentHash(const Scene& scene);
 

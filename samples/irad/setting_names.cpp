@@ -35,6 +35,7 @@ const std::map<std::string, std::string>& optionForSetting() {
         {"ReferenceSettings::threads", "--threads"},
         {"ReferenceSettings::brdf", "--brdf"},
         {"CompensationSettings::samplesPerPixel", "--compensate"},
+        {"Scene::environment", "--environment FILE"},
     };
     return table;
 }
