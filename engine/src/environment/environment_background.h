@@ -5,6 +5,7 @@
 // jittered sample positions. Where the whole pixel sees the sky this is exactly the box-filtered
 // estimate the passes would have made; on a silhouette it takes the sky's mean over the pixel for
 // its mean over the uncovered part, which differs only where the sky changes within a pixel.
+// At most the first kMaxBackgroundJitters jitters are used.
 #pragma once
 
 #include <glm/glm.hpp>
@@ -15,6 +16,8 @@
 #include "render/camera_setup.h"
 
 namespace irad {
+
+inline constexpr size_t kMaxBackgroundJitters = 64;
 
 // jitters: the passes' sub-pixel jitters as jitteredClipFromWorld takes them (pixels, -0.5 .. 0.5):
 // a pass with jitter j samples the pixel at its centre minus j.

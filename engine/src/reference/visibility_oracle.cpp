@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "irad/session.h"
+#include "environment/environment_background.h"
 #include "reference/camera_rays.h"
 #include "reference/traced_vpl_light.h"
 #include "render/brdf.h"
@@ -137,6 +138,13 @@ Result<Image> renderVisibilityOracle(const RenderSession& session, const OracleS
     for (unsigned t = 1; t < threads; ++t) pool.emplace_back(renderRows, false);
     renderRows(true);
     for (std::thread& t : pool) t.join();
+    // The sky the camera sees, as the render adds it, so that the two differ in visibility only.
+    if (const EnvironmentLight* env = s.geometry->environment()) {
+        std::vector<glm::vec2> jitters;
+        for (uint32_t step = 0; step < s.passes && step < s.cameraOf.size(); ++step)
+            jitters.push_back(s.jitterOfStep(s.cameraOf[step]));
+        addEnvironmentBackground(image, *env, s.camera, jitters);
+    }
     if (progress) progress(1.0);
     return image;
 }

@@ -147,6 +147,12 @@ void describeWalk(const SceneGeometry& geometry, const LightSampler& lights, con
                         std::to_string(scene.meshes.size()) + " mesh(es), " + std::to_string(geometry.triangleCount()) +
                         " triangles, " + std::to_string(lights.triangleLightCount()) + " emitting triangles, " +
                         std::to_string(lights.punctualLightCount()) + " punctual lights");
+    if (const EnvironmentLight* env = geometry.environment())
+        log.lines.push_back("environment: " + scene.environment.source + ", " + std::to_string(scene.environment.width) +
+                            " x " + std::to_string(scene.environment.height) + ", strength " +
+                            format(scene.environment.strength) + ", " +
+                            (env->uniform() ? "uniform (no importance table)" : "importance-sampled by luminance x sin(theta)") +
+                            "; " + format(100.0 * lights.environmentShare()) + " % of the paths by power");
     // With no diffuse albedo the walk leaves no VPL past the lights themselves; the glTF BRDF
     // still reflects the direct light specularly, the diffuse model shows only the emitters.
     if (geometry.meanAlbedo() <= 0)

@@ -66,6 +66,8 @@ public:
     size_t triangleLightCount() const { return triangleLights_; }
     size_t punctualLightCount() const { return entries_.size() - triangleLights_ - (hasEnvironment_ ? 1 : 0); }
     bool hasEnvironment() const { return hasEnvironment_; }
+    // The probability that a path starts from the environment (0 without one).
+    double environmentShare() const { return hasEnvironment_ ? entries_.back().probability : 0.0; }
 
     // dims (0, 1) of a path's point: the light and the point on it (the level-0 VPL of an
     // area light), and the path leaving it with dims (2, 3): startPath(sampleLight(u0, u1), ...)
