@@ -208,7 +208,7 @@ TEST(EnvironmentLight, PeakedMapIsSampledByItsPower) {
     // The table's integral uses each texel's bilinear mean; the estimate, the bilinear map itself:
     // equal up to the QMC error of 2^16 points.
     EXPECT_NEAR(estimate / n / light.radianceIntegral(), 1.0, 0.01);
-    // The sun (4 texels near theta = 0.2 pi) holds about 98 % of the power, spread by the
+    // The sun (4 texels near theta = 0.2 pi) holds about 94 % of the power, spread by the
     // bilinear footprint over the 4 x 4 texels counted here.
     EXPECT_GT(inSun / n, 0.9);
 }
