@@ -105,8 +105,9 @@ struct Walk {
         table.power[begin / kChunk * table.levels + level] = power;
     }
 
-    // Level 0 of every path of the chunk (the direct-light VPL on an area light) and the first
-    // ray of those that go on. Hammersley takes its own point set for level 0.
+    // Level 0 of every path of the chunk (the direct-light VPL on an area light, or the
+    // directional VPL of the environment's direction) and the first ray of those that go on.
+    // Hammersley takes its own point set for level 0.
     void startPaths(uint64_t begin, uint64_t end, LivePaths& live) {
         const uint64_t n = end - begin, going = pathsReaching(1, begin, end);
         std::array<double, kChunk> u0, u1, u2, u3;

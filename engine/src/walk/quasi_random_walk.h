@@ -29,7 +29,8 @@ struct WalkResult {
     std::vector<Vpl> vpls;  // punctual lights first, then by level, then by path index
     WalkSchedule schedule;
     std::vector<uint64_t> vplsAtLevel;       // VPLs actually made per level (escapes end paths)
-    std::vector<glm::dvec3> powerAtLevel;    // sum of the surface VPLs' powers
+    std::vector<glm::dvec3> powerAtLevel;    // sum of the per-path VPLs' powers (at level 0 with an
+                                             // environment its directional VPLs' irradiances too)
     uint64_t raysTraced = 0;
 };
 
