@@ -214,10 +214,13 @@ TEST(EnvironmentBackground, RendererAndReferenceShowTheSameSky) {
             const float *p = image.pixel(x, y), *r = reference.pixel(x, y);
             if (p[3] != 0 || r[3] != 0) continue;
             ++compared;
-            // Both box-filter the sky over the pixel (irad over its passes' 16 jitters, the
-            // reference over 256 random positions); the sky varies by less than 1 % across a
-            // pixel, so both are its value at the pixel's centre to well within 2 %.
-            for (int c = 0; c < 3; ++c) EXPECT_NEAR(p[c], r[c], 0.02 * r[c]) << x << " " << y;
+            // Both average the sky over the pixel (irad over its passes' jitters, the reference
+            // over 256 random positions), so they differ by less than the sky changes across one
+            // pixel: the smooth sky's slopes are at most pi per unit of u and of v; a pixel spans
+            // 45 deg / 24 = 1.9 deg, du <= 1.9 deg / (360 deg sin theta) = 0.019 with sin theta
+            // >= 0.28 (the view reaches 74 deg above the horizon) and dv = 1.9 / 180 = 0.0104:
+            // pi (du + dv) = 0.09.
+            for (int c = 0; c < 3; ++c) EXPECT_NEAR(p[c], r[c], 0.09) << x << " " << y;
         }
     EXPECT_GT(compared, 100u);
 }
