@@ -11,7 +11,7 @@ file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/output)
 # also run under the sanitizers, .ci/sanitize), `cli` runs the sample executables, `gpu` renders
 # with Vulkan. `ctest -L cpu` runs the first kind; the target irad_cpu_tests builds them.
 set(IRAD_CPU_TESTS test_gltf test_gltf_extremes test_walk test_walk_surfaces test_sampling test_image test_reference
-    test_animation)
+    test_animation test_environment)
 add_custom_target(irad_cpu_tests)
 
 # One executable per test_*.cpp; each gtest case becomes a CTest test.

@@ -3,7 +3,7 @@
 
 engine/src/ is layered as the pipeline runs, lowest first (docs/design.md):
 
-    util -> image -> sampling -> scene -> lights -> reference -> walk -> vk -> render -> session
+    util -> image -> sampling -> environment -> scene -> lights -> reference -> walk -> vk -> render -> session
 
 A file in one folder may include headers of its own folder and of the folders below it, never
 above it (so no two folders include each other). The reference path tracer sits below the walk
@@ -18,7 +18,7 @@ import os
 import re
 import sys
 
-LAYERS = ["util", "image", "sampling", "scene", "lights", "reference", "walk", "vk", "render", "session"]
+LAYERS = ["util", "image", "sampling", "environment", "scene", "lights", "reference", "walk", "vk", "render", "session"]
 RANK = {folder: rank for rank, folder in enumerate(LAYERS)}
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"')
 SOURCE_SUFFIXES = (".h", ".hpp", ".cpp", ".cc")

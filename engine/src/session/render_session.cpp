@@ -19,6 +19,7 @@
 #include "sampling/point_set.h"
 #include "scene/brdf_model.h"
 #include "scene/camera_setup.h"
+#include "scene/environment_background.h"
 #include "session/render_session_impl.h"
 #include "walk/quasi_random_walk.h"
 #include "walk/vpl_placement.h"
@@ -159,6 +160,12 @@ void describeWalk(const SceneGeometry& geometry, const LightSampler& lights, con
                         std::to_string(scene.meshes.size()) + " mesh(es), " + std::to_string(geometry.triangleCount()) +
                         " triangles, " + std::to_string(lights.triangleLightCount()) + " emitting triangles, " +
                         std::to_string(lights.punctualLightCount()) + " punctual lights");
+    if (const EnvironmentLight* env = geometry.environment())
+        log.lines.push_back("environment: " + scene.environment.source + ", " + std::to_string(scene.environment.width) +
+                            " x " + std::to_string(scene.environment.height) + ", strength " +
+                            format(scene.environment.strength) + ", " +
+                            (env->uniform() ? "uniform (no importance table)" : "importance-sampled by luminance x sin(theta)") +
+                            "; " + format(100.0 * lights.environmentShare()) + " % of the paths by power");
     // With no diffuse albedo the walk leaves no VPL past the lights themselves; the glTF BRDF
     // still reflects the direct light specularly, the diffuse model shows only the emitters.
     if (geometry.meanAlbedo() <= 0)
@@ -548,6 +555,11 @@ Result<Image> RenderSession::Impl::readback() {
     if (uint32_t bad = resolve->nonFiniteCount())
         return Status::failure(scene.source + ": " + std::to_string(bad) +
                                " pixels came out non-finite (a numerical fault in the renderer; please report it)");
+    if (const EnvironmentLight* env = geometry->environment()) {
+        std::vector<glm::vec2> jitters;
+        for (uint32_t step = 0; step < std::min(done, kMaxJitters); ++step) jitters.push_back(jitterOfStep(cameraOf[step]));
+        addEnvironmentBackground(image, *env, camera, jitters);
+    }
     return image;
 }
 

@@ -15,6 +15,7 @@
 #include "scene/brdf.h"
 #include "scene/brdf_model.h"
 #include "scene/camera_rays.h"
+#include "scene/environment_background.h"
 #include "scene/ray_scene.h"
 #include "session/render_session_impl.h"
 #include "session/traced_vpl_light.h"
@@ -132,6 +133,13 @@ Result<Image> renderVisibilityOracle(const RenderSession& session, const OracleS
             if (worker == 0 && progress) progress(double(done) / height);
         }
     });
+    // The sky the camera sees, as the render adds it, so that the two differ in visibility only.
+    if (const EnvironmentLight* env = s.geometry->environment()) {
+        std::vector<glm::vec2> jitters;
+        for (uint32_t step = 0; step < s.passes && step < s.cameraOf.size(); ++step)
+            jitters.push_back(s.jitterOfStep(s.cameraOf[step]));
+        addEnvironmentBackground(image, *env, s.camera, jitters);
+    }
     if (progress) progress(1.0);
     return image;
 }

@@ -105,8 +105,9 @@ struct Walk {
         table.power[begin / kChunk * table.levels + level] = power;
     }
 
-    // Level 0 of every path of the chunk (the direct-light VPL on an area light) and the first
-    // ray of those that go on. Hammersley takes its own point set for level 0.
+    // Level 0 of every path of the chunk (the direct-light VPL on an area light, or the
+    // directional VPL of the environment's direction) and the first ray of those that go on.
+    // Hammersley takes its own point set for level 0.
     void startPaths(uint64_t begin, uint64_t end, LivePaths& live) {
         const uint64_t n = end - begin, going = pathsReaching(1, begin, end);
         std::array<double, kChunk> u0, u1, u2, u3;
@@ -136,7 +137,7 @@ struct Walk {
                 direct = lights.samplePosition(d[0], d[1]);
             }
             const LightPositionSample& onLight = shared ? light[k].position : direct;
-            if (onLight.onArea && hasEnergy(onLight.vpl.power)) {
+            if (onLight.perPath && hasEnergy(onLight.vpl.power)) {
                 // Field by field: a copy of the whole VPL followed by a read of its power
                 // stalled on store forwarding (perf).
                 Vpl& vpl = slots[made++];
@@ -144,7 +145,7 @@ struct Walk {
                 vpl.normal = onLight.vpl.normal;
                 vpl.power = onLight.vpl.power * invN0;
                 power += glm::dvec3(vpl.power);
-                vpl.kind = VplKind::Surface;
+                vpl.kind = onLight.vpl.kind;  // surface, or directional from the environment
                 vpl.level = 0;
                 vpl.doubleSided = onLight.vpl.doubleSided;
             }
