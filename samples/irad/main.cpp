@@ -1,4 +1,5 @@
 // irad: the sample executable, a thin user of the engine's public API (conventions.md §4).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <exception>
@@ -158,8 +159,22 @@ Result<Image> renderWithOracle(Renderer& renderer, const Scene& scene, const Ren
 }
 
 // The shadow maps' error: the render against the oracle of its own VPLs.
+// The largest radiance of any channel in the image.
+float largestValue(const Image& image) {
+    float m = 0;
+    for (size_t i = 0; i < image.rgba.size(); i += 4) m = std::max({m, image.rgba[i], image.rgba[i + 1], image.rgba[i + 2]});
+    return m;
+}
+
 Status reportVisibilityError(const Image& image, const Image& oracle, const std::string& path) {
     if (Status s = writeExr(oracle, path); !s) return s;
+    // No VPL reaches what the camera sees (a room no light gets into): there is no relative
+    // error to give, and every bit of light in the render came through an occluder.
+    if (!(largestValue(oracle) > 0)) {
+        std::fprintf(stderr, "visibility: the oracle is black; the render's largest value is %.6g (%s)\n",
+                     double(largestValue(image)), path.c_str());
+        return {};
+    }
     auto m = compareVisibility(image, oracle);
     if (!m) return Status::failure(path + ": " + m.message());
     std::fprintf(stderr, "visibility: relRMSE_lit %.6g, relRMSE %.6g, lit mean ratio %.4f / %.4f / %.4f against the "
