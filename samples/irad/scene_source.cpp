@@ -11,10 +11,13 @@ Result<Scene> loadScene(const std::string& name) {
     if (name == "builtin:door") return doorScene();
     if (name == "builtin:sealed-rooms") return sealedRooms();
     if (name == "builtin:animated-cornell-box") return animatedCornellBox();
+    if (name == "builtin:cornell-spheres-10k") return cornellSpheres(cornellSpheresSegments(10000));
+    if (name == "builtin:cornell-spheres-100k") return cornellSpheres(cornellSpheresSegments(100000));
+    if (name == "builtin:cornell-spheres-1m") return cornellSpheres(cornellSpheresSegments(1000000));
     if (name.rfind("builtin:", 0) == 0)
         return Status::failure("unknown built-in scene '" + name +
                                "' (builtin:cornell-box, builtin:furnace, builtin:point-light-sphere, builtin:door, builtin:sealed-rooms, "
-                               "builtin:animated-cornell-box)");
+                               "builtin:animated-cornell-box, builtin:cornell-spheres-10k, -100k, -1m)");
     return loadGltf(name);
 }
 

@@ -138,6 +138,10 @@ Scene doorScene();             // two rooms, a narrow door, the light in the roo
 Scene sealedRooms();           // two rooms split by zero-thickness walls; camera 0 in the dark one
 Scene furnaceSphere(float albedo, float emission, int segments = 64);  // closed, inward faces
 Scene pointLightSphere(float albedo, float intensity, int segments = 64);
+// The Cornell box with its blocks replaced by 9 closed spheres of segments^2 - 2 segments
+// triangles each, for scenes of real size; cornellSpheresSegments(T) gives about T triangles.
+Scene cornellSpheres(int segments);
+int cornellSpheresSegments(uint64_t triangles);
 // The Cornell box with its short block sliding and turning on the floor and the ceiling light
 // swinging toward either wall and back, a 4 s animation (irad/animation.h); at t = 0 and
 // t = 4 it is cornellBox().

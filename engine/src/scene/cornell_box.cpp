@@ -35,7 +35,7 @@ void addBlock(Primitive& prim, const std::array<Quad, 5>& faces) {
 
 }  // namespace
 
-Scene cornellBox() {
+Scene emptyCornellBox() {
     Scene scene;
     scene.source = "built-in Cornell box";
     scene.materials = {diffuseMaterial("white", {0.725f, 0.71f, 0.68f}),
@@ -64,17 +64,6 @@ Scene cornellBox() {
     const float lightY = 548.3f;
     addQuad(light, {{{343.0f, lightY, 227.0f}, {343.0f, lightY, 332.0f}, {213.0f, lightY, 332.0f}, {213.0f, lightY, 227.0f}}},
             {0, -1, 0});
-    addBlock(white, {{{{{130, 165, 65}, {82, 165, 225}, {240, 165, 272}, {290, 165, 114}}},
-                      {{{290, 0, 114}, {290, 165, 114}, {240, 165, 272}, {240, 0, 272}}},
-                      {{{130, 0, 65}, {130, 165, 65}, {290, 165, 114}, {290, 0, 114}}},
-                      {{{82, 0, 225}, {82, 165, 225}, {130, 165, 65}, {130, 0, 65}}},
-                      {{{240, 0, 272}, {240, 165, 272}, {82, 165, 225}, {82, 0, 225}}}}});
-    addBlock(white, {{{{{423, 330, 247}, {265, 330, 296}, {314, 330, 456}, {472, 330, 406}}},
-                      {{{423, 0, 247}, {423, 330, 247}, {472, 330, 406}, {472, 0, 406}}},
-                      {{{472, 0, 406}, {472, 330, 406}, {314, 330, 456}, {314, 0, 456}}},
-                      {{{314, 0, 456}, {314, 330, 456}, {265, 330, 296}, {265, 0, 296}}},
-                      {{{265, 0, 296}, {265, 330, 296}, {423, 330, 247}, {423, 0, 247}}}}});
-
     Mesh mesh;
     mesh.name = "cornell";
     mesh.primitives = {white, red, green, light};
@@ -90,6 +79,24 @@ Scene cornellBox() {
                         glm::rotate(glm::mat4(1.0f), glm::pi<float>(), glm::vec3(0, 1, 0));
     std::copy(glm::value_ptr(toWorld), glm::value_ptr(toWorld) + 16, camera.cameraToWorld.m.begin());
     scene.cameras.push_back(camera);
+    return scene;
+}
+
+Scene cornellBox() {
+    Scene scene = emptyCornellBox();
+    // The blocks are part of the white primitive, after the floor, ceiling and back wall.
+    Primitive& white = scene.meshes[0].primitives[0];
+    addBlock(white, {{{{{130, 165, 65}, {82, 165, 225}, {240, 165, 272}, {290, 165, 114}}},
+                      {{{290, 0, 114}, {290, 165, 114}, {240, 165, 272}, {240, 0, 272}}},
+                      {{{130, 0, 65}, {130, 165, 65}, {290, 165, 114}, {290, 0, 114}}},
+                      {{{82, 0, 225}, {82, 165, 225}, {130, 165, 65}, {130, 0, 65}}},
+                      {{{240, 0, 272}, {240, 165, 272}, {82, 165, 225}, {82, 0, 225}}}}});
+    addBlock(white, {{{{{423, 330, 247}, {265, 330, 296}, {314, 330, 456}, {472, 330, 406}}},
+                      {{{423, 0, 247}, {423, 330, 247}, {472, 330, 406}, {472, 0, 406}}},
+                      {{{472, 0, 406}, {472, 330, 406}, {314, 330, 456}, {314, 0, 456}}},
+                      {{{314, 0, 456}, {314, 330, 456}, {265, 330, 296}, {265, 0, 296}}},
+                      {{{265, 0, 296}, {265, 330, 296}, {423, 330, 247}, {423, 0, 247}}}}});
+
     return scene;
 }
 

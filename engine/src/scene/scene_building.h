@@ -33,4 +33,8 @@ inline void appendQuad(Primitive& prim, const Quad& q, glm::vec3 n) {
     for (uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) prim.indices.push_back(base + i);
 }
 
+// The Cornell box without its two blocks: walls, floor, ceiling, light and camera (cornell_box.cpp),
+// one mesh whose primitives are white, red, green and the light.
+Scene emptyCornellBox();
+
 }  // namespace irad
