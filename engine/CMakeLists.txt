@@ -14,7 +14,7 @@ target_compile_features(irad_engine PUBLIC cxx_std_17)
 # ($<LINK_ONLY:...>): irad-config.cmake finds each of them again (cmake/irad-config.cmake.in).
 target_link_libraries(irad_engine
   PUBLIC Vulkan::Vulkan
-  PRIVATE embree TinyGLTF::TinyGLTF OpenEXR::OpenEXR irad::stb Threads::Threads)
+  PRIVATE embree TinyGLTF::TinyGLTF OpenEXR::OpenEXR meshoptimizer::meshoptimizer irad::stb Threads::Threads)
 # Compile-only dependencies, taken as include paths rather than linked so that they stay out of
 # the exported link interface (installed and build-tree packages alike): header-only glm, and
 # the SPIR-V headers generated into the build tree (irad_shaders, defined below).

@@ -25,7 +25,9 @@ const char* kRenderUsage =
     "usage: irad render [SCENE] -o OUT.exr [options]\n"
     "  Options take their value as the next argument or attached (--width=64); '--' ends the options.\n"
     "  SCENE               .gltf/.glb file, or builtin:cornell-box (default), builtin:furnace,\n"
-    "                      builtin:point-light-sphere, builtin:door, builtin:animated-cornell-box\n"
+    "                      builtin:point-light-sphere, builtin:door, builtin:animated-cornell-box,\n"
+    "                      builtin:cornell-spheres-10k, -100k or -1m (9 spheres of that many\n"
+    "                      triangles in all)\n"
     "  -o, --output FILE   OpenEXR output, RGBA float; must end in .exr (default: named after the built-in\n"
     "                      scene, cornell.exr for the Cornell box). A symbolic link is written through\n"
     "  --png FILE          sRGB preview beside it, a .png name (default cornell.png when run with no\n"
@@ -51,6 +53,8 @@ const char* kRenderUsage =
     "                      Segovia et al. 2006) | prune (drop VPLs no visible point receives) |\n"
     "                      auto (a pre-pass picks light or view; the log says why)\n"
     "  --shadow-res R      cube shadow-map face size (default 256)\n"
+    "  --shadow-lod on|off large meshes' shadows simplified and in chunks, as far as each VPL's\n"
+    "                      texels allow (default on); off draws every triangle into every map\n"
     "  --camera K          which glTF camera (default 0)\n"
     "  --interleave T      interleaved sampling over T x T pixel tiles, 1..4: each pixel shades 1/T^2\n"
     "                      of the VPLs, a geometry-aware filter restores the rest (default 1: off)\n"
@@ -196,6 +200,11 @@ std::string parseRender(const std::vector<std::string>& args, RenderOptions& out
         {"-o", [&](const std::string& v) { out.output = v; outputGiven = true; return std::string(); }},
         {"--output", [&](const std::string& v) { out.output = v; outputGiven = true; return std::string(); }},
         {"--png", [&](const std::string& v) { out.png = v; return std::string(); }},
+        {"--shadow-lod", [&s](const std::string& v) {
+             if (v != "on" && v != "off") return std::string("--shadow-lod expects on or off, got '") + v + "'";
+             s.shadowLevelsOfDetail = v == "on";
+             return std::string();
+         }},
         {"--exposure", [&](const std::string& v) {
              return parseFloat(v, out.exposure) ? std::string() : "--exposure expects a number, got '" + v + "'";
          }},

@@ -218,6 +218,10 @@ int runRender(const std::vector<std::string>& args) {
                  stats.shadingSeconds, stats.resolveSeconds, compensationSeconds, stats.totalSeconds + compensationSeconds,
                  static_cast<unsigned long long>(stats.vplCount), stats.levels,
                  static_cast<unsigned long long>(stats.pathCount));
+    std::fprintf(stderr, "shadow work: %.0f triangles a VPL (most %llu), %llu draws\n",
+                 stats.vplCount ? double(stats.shadowTriangles) / double(stats.vplCount) : 0.0,
+                 static_cast<unsigned long long>(stats.shadowTrianglesMaxVpl),
+                 static_cast<unsigned long long>(stats.shadowDraws));
     std::fprintf(stderr, "wrote %s%s%s\n", opt.output.c_str(), opt.png.empty() ? "" : " and ", opt.png.c_str());
     return 0;
 }

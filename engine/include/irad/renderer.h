@@ -68,6 +68,9 @@ struct RenderSettings {
     // (irad/reference.h) recovers what either removes.
     ClampKind clampKind = ClampKind::GeometryTerm;
     uint32_t shadowResolution = 256;  // cube face texels per side
+    // Large meshes' shadows drawn simplified and in chunks, each VPL the levels its texels can
+    // show (docs/large-scenes.md); false draws every triangle into every map (to measure it).
+    bool shadowLevelsOfDetail = true;
     int camera = 0;  // index into Scene::cameras
     uint32_t vplsPerBatch = 32;  // VPLs shaded per full-screen pass
     // Interleaved sampling (Keller & Heidrich 2001), T = 1 .. 4: each pixel of a T x T tile shades
@@ -92,6 +95,13 @@ struct RenderStats {
     double totalSeconds = 0;     // wall time of render()
     uint64_t vplCount = 0;
     uint64_t pathCount = 0;
+    // The shadow maps' work, which bounds their time however fast the device: triangles given
+    // to the VPLs' cube maps, summed over VPLs (each drawn into a cube's up to 6 faces), the
+    // most one VPL's cube was given, and the draws recorded. Large meshes are given simplified
+    // and in chunks (docs/large-scenes.md).
+    uint64_t shadowTriangles = 0;
+    uint64_t shadowTrianglesMaxVpl = 0;
+    uint64_t shadowDraws = 0;
     int levels = 0;  // highest VPL level made + 1
     double energyLeftOut = 0;  // estimated fraction lost to the VPL budget or the bounce limit
     RenderLog log;

@@ -62,7 +62,7 @@ Result<std::unique_ptr<DynamicRenderer>> DynamicRenderer::Impl::create(const Vul
     auto walk = DynamicWalk::create(first, ws);
     if (!walk) return walk.status();
     m.walk = std::move(*walk);
-    auto gpu = GpuScene::upload(ctx, m.walk->geometry());
+    auto gpu = GpuScene::upload(ctx, m.walk->geometry(), settings.render.shadowLevelsOfDetail);
     if (!gpu) return gpu.status();
     m.gpuScene = std::move(*gpu);
 

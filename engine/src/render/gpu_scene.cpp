@@ -7,9 +7,10 @@
 
 namespace irad {
 
-Result<std::unique_ptr<GpuScene>> GpuScene::upload(const VulkanContext& ctx, const SceneGeometry& geometry) {
+Result<std::unique_ptr<GpuScene>> GpuScene::upload(const VulkanContext& ctx, const SceneGeometry& geometry,
+                                                   bool shadowLevels) {
     std::unique_ptr<GpuScene> scene(new GpuScene());
-    if (Status s = scene->uploadMeshes(ctx, geometry); !s) return s;
+    if (Status s = scene->uploadMeshes(ctx, geometry, shadowLevels); !s) return s;
     if (Status s = scene->uploadMaterials(ctx, geometry); !s) return s;
     if (geometry.usesTextures())
         if (Status s = scene->uploadTextures(ctx, geometry); !s) return s;
@@ -18,14 +19,22 @@ Result<std::unique_ptr<GpuScene>> GpuScene::upload(const VulkanContext& ctx, con
 
 // Vertex and index data live in host-visible memory: written once, read by every pass; this
 // works on every device and costs nothing on lavapipe, where all memory is host memory.
-Status GpuScene::uploadMeshes(const VulkanContext& ctx, const SceneGeometry& geometry) {
+Status GpuScene::uploadMeshes(const VulkanContext& ctx, const SceneGeometry& geometry, bool shadowLevels) {
     std::vector<std::vector<std::pair<VkBuffer, VkBuffer>>> meshBuffers;
+    std::vector<std::vector<std::pair<const ShadowMesh*, VkBuffer>>> meshShadows;
     for (const PreparedMesh& mesh : geometry.meshes()) {
         meshBuffers.emplace_back();
+        meshShadows.emplace_back();
         for (const PreparedPrimitive& p : mesh.primitives) {
+            meshShadows.back().push_back({nullptr, VK_NULL_HANDLE});
             if (p.triangleCount() == 0) {
                 meshBuffers.back().push_back({VK_NULL_HANDLE, VK_NULL_HANDLE});
                 continue;
+            }
+            if (shadowLevels && p.triangleCount() >= kShadowLodMinTriangles) {
+                auto lods = uploadShadowMesh(ctx, p);
+                if (!lods) return lods.status();
+                meshShadows.back().back() = *lods;
             }
             auto vb = GpuBuffer::create(ctx, p.positions.size() * kVertexStride, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, true);
             if (!vb) return vb.status();
@@ -56,10 +65,24 @@ Status GpuScene::uploadMeshes(const VulkanContext& ctx, const SceneGeometry& geo
             d.normalMatrix = inst.normalToWorld;
             d.material = uint32_t(mesh.primitives[pi].material);
             d.mirrored = inst.mirrored;
+            d.shadow = meshShadows[inst.mesh][pi].first;
+            d.shadowIndices = meshShadows[inst.mesh][pi].second;
             draws_.push_back(d);
         }
     }
     return {};
+}
+
+Result<std::pair<const ShadowMesh*, VkBuffer>> GpuScene::uploadShadowMesh(const VulkanContext& ctx,
+                                                                         const PreparedPrimitive& p) {
+    auto mesh = std::make_unique<ShadowMesh>(buildShadowMesh(p.positions, p.indices));
+    auto ib = GpuBuffer::create(ctx, mesh->indices.size() * sizeof(uint32_t), VK_BUFFER_USAGE_INDEX_BUFFER_BIT, true);
+    if (!ib) return ib.status();
+    std::memcpy(ib->mapped(), mesh->indices.data(), mesh->indices.size() * sizeof(uint32_t));
+    std::pair<const ShadowMesh*, VkBuffer> out{mesh.get(), ib->handle()};
+    buffers_.push_back(std::move(*ib));
+    shadowMeshes_.push_back(std::move(mesh));
+    return out;
 }
 
 Status GpuScene::updateTransforms(const SceneGeometry& geometry) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "render/pipeline_builder.h"
+#include "render/shadow_lod.h"
 #include "render/vk_memory.h"
 #include "scene/scene_geometry.h"
 
@@ -19,6 +20,10 @@ struct Draw {
     glm::mat3 normalMatrix{1.0f};
     uint32_t material = 0;
     bool mirrored = false;
+    // Large primitives' shadow-only levels (render/shadow_lod.h), drawn from shadowIndices;
+    // null for the others, whose shadow maps draw `indices` exactly.
+    const ShadowMesh* shadow = nullptr;
+    VkBuffer shadowIndices = VK_NULL_HANDLE;
 };
 
 // Vertex layout: position (3), normal (3), uv (2) floats.
@@ -26,7 +31,9 @@ inline constexpr uint32_t kVertexStride = 8 * sizeof(float);
 
 class GpuScene {
 public:
-    static Result<std::unique_ptr<GpuScene>> upload(const VulkanContext& ctx, const SceneGeometry& geometry);
+    // shadowLevels: build large primitives' shadow-only levels (render/shadow_lod.h).
+    static Result<std::unique_ptr<GpuScene>> upload(const VulkanContext& ctx, const SceneGeometry& geometry,
+                                                    bool shadowLevels = true);
     GpuScene(const GpuScene&) = delete;
     GpuScene& operator=(const GpuScene&) = delete;
 
@@ -43,13 +50,17 @@ public:
 
 private:
     GpuScene() = default;
-    Status uploadMeshes(const VulkanContext& ctx, const SceneGeometry& geometry);
+    Status uploadMeshes(const VulkanContext& ctx, const SceneGeometry& geometry, bool shadowLevels);
+    // The shadow levels of a large primitive and their index buffer.
+    Result<std::pair<const ShadowMesh*, VkBuffer>> uploadShadowMesh(const VulkanContext& ctx,
+                                                                    const PreparedPrimitive& p);
     Status uploadMaterials(const VulkanContext& ctx, const SceneGeometry& geometry);
     Status uploadTextures(const VulkanContext& ctx, const SceneGeometry& geometry);
     Result<VkImageView> textureView(const VulkanContext& ctx, const Scene& scene, int image, bool srgb);
     VkSampler samplerFor(const VulkanContext& ctx, const TextureRef& ref);
 
     std::vector<GpuBuffer> buffers_;
+    std::vector<std::unique_ptr<ShadowMesh>> shadowMeshes_;  // the draws point at them
     std::vector<Draw> draws_;
     GpuBuffer materials_;
     bool textured_ = false;

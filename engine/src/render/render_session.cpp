@@ -346,7 +346,7 @@ Status RenderSession::Impl::createPasses(const std::vector<Vpl>& allVpls, const 
     const VkDeviceSize passBytes = VkDeviceSize(passStride) * sizeof(GpuVpl);
 
     if (!gpuScene) {  // beginWithVpls may share one
-        auto gpu = GpuScene::upload(*ctx, *geometry);
+        auto gpu = GpuScene::upload(*ctx, *geometry, settings.shadowLevelsOfDetail);
         if (!gpu) return gpu.status();
         gpuScene = std::move(*gpu);
     }
@@ -464,6 +464,13 @@ uint32_t RenderSession::Impl::vplsInPass(uint32_t pass) const {
     return pass < vplCount % passes ? uint32_t(vplCount / passes + 1) : uint32_t(vplCount / passes);
 }
 
+std::vector<ShadowView> RenderSession::Impl::shadowViewsOfPass(uint32_t pass) const {
+    std::vector<ShadowView> views(vplsInPass(pass));
+    for (size_t s = 0; s < views.size(); ++s)  // VPL i is in pass i % passes, slot i / passes
+        views[s] = shadowViewOf(vpls[pass + s * passes], settings.shadowResolution, frame.sceneRadius);
+    return views;
+}
+
 void RenderSession::Impl::recordPassRange(VkCommandBuffer target, uint32_t first, uint32_t n, bool timestamps) {
     if (!setupRecorded) {
         vplSetup->record(target, geometry->center(), geometry->radius());
@@ -476,7 +483,11 @@ void RenderSession::Impl::recordPassRange(VkCommandBuffer target, uint32_t first
         uint32_t offset = uint32_t(VkDeviceSize(pass) * passStride * sizeof(GpuVpl));
         uint32_t vpls = vplsInPass(pass);
         if (timestamps) vkCmdWriteTimestamp(target, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queryPool, 3 * b);
-        shadow->record(target, *gpuScene, offset, vpls, frame);
+        ShadowWork work;
+        shadow->record(target, *gpuScene, offset, vpls, frame, shadowViewsOfPass(pass), work);
+        stats.shadowTriangles += work.triangles;
+        stats.shadowTrianglesMaxVpl = std::max(stats.shadowTrianglesMaxVpl, work.maxTrianglesPerVpl);
+        stats.shadowDraws += work.draws;
         if (timestamps) vkCmdWriteTimestamp(target, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queryPool, 3 * b + 1);
         gbuffer->record(target, *gpuScene, cameraOf[step]);
         push.vplCount = vpls;

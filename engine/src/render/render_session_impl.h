@@ -51,6 +51,8 @@ struct RenderSession::Impl {
     // The sub-pixel jitter (pixels, -0.5 .. 0.5) of the step-th pass rendered.
     glm::vec2 jitterOfStep(uint32_t step) const;
     uint32_t vplsInPass(uint32_t pass) const;
+    // The VPLs of a pass, slot by slot, as the shadow pass picks large meshes' levels for them.
+    std::vector<ShadowView> shadowViewsOfPass(uint32_t pass) const;
     void recordPassRange(VkCommandBuffer target, uint32_t first, uint32_t n, bool timestamps);
     Status renderPasses(uint32_t count, const ProgressCallback& progress);
     uint32_t recordPasses(VkCommandBuffer hostCmd, uint32_t count);

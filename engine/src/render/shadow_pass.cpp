@@ -114,7 +114,7 @@ void ShadowPass::recordInitialLayout(VkCommandBuffer cmd) const {
 }
 
 void ShadowPass::record(VkCommandBuffer cmd, const GpuScene& scene, uint32_t vplOffset, uint32_t vplCount,
-                        const ShadowFrame& frame) const {
+                        const ShadowFrame& frame, const std::vector<ShadowView>& views, ShadowWork& work) const {
     VkClearValue clear{};
     clear.depthStencil.depth = 0.0f;  // nothing drawn: infinitely far
     VkRenderPassBeginInfo begin{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
@@ -129,6 +129,8 @@ void ShadowPass::record(VkCommandBuffer cmd, const GpuScene& scene, uint32_t vpl
     vkCmdSetScissor(cmd, 0, 1, &scissor);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_.get());
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &set_.set, 1, &vplOffset);
+    std::vector<uint64_t> perSlot(vplCount, 0);
+    std::vector<ShadowRange> ranges;
     for (uint32_t first = 0, group = 0; first < vplCount; first += slotsPerRenderPass_, ++group) {
         const uint32_t count = std::min(slotsPerRenderPass_, vplCount - first);
         begin.framebuffer = framebuffers_[group].get();
@@ -139,11 +141,31 @@ void ShadowPass::record(VkCommandBuffer cmd, const GpuScene& scene, uint32_t vpl
             vkCmdPushConstants(cmd, layout_.get(), VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(push), &push);
             VkDeviceSize offset = 0;
             vkCmdBindVertexBuffers(cmd, 0, 1, &d.vertices, &offset);
-            vkCmdBindIndexBuffer(cmd, d.indices, 0, VK_INDEX_TYPE_UINT32);
-            // Instance 6 slot + face, for the slots first .. first + count - 1.
-            vkCmdDrawIndexed(cmd, d.indexCount, 6 * count, 0, 0, 6 * first);
+            if (!d.shadow) {
+                vkCmdBindIndexBuffer(cmd, d.indices, 0, VK_INDEX_TYPE_UINT32);
+                // Instance 6 slot + face, for the slots first .. first + count - 1.
+                vkCmdDrawIndexed(cmd, d.indexCount, 6 * count, 0, 0, 6 * first);
+                for (uint32_t s = first; s < first + count; ++s) perSlot[s] += d.indexCount / 3;
+                ++work.draws;
+                continue;
+            }
+            // A large mesh: each VPL its own levels and chunks, its 6 faces one instanced draw each.
+            vkCmdBindIndexBuffer(cmd, d.shadowIndices, 0, VK_INDEX_TYPE_UINT32);
+            for (uint32_t s = first; s < first + count; ++s) {
+                ranges.clear();
+                chooseShadowRanges(*d.shadow, d.model, views[s], ranges);
+                for (const ShadowRange& r : ranges) {
+                    vkCmdDrawIndexed(cmd, r.indexCount, 6, r.firstIndex, 0, 6 * s);
+                    perSlot[s] += r.indexCount / 3;
+                    ++work.draws;
+                }
+            }
         }
         vkCmdEndRenderPass(cmd);
+    }
+    for (uint64_t t : perSlot) {
+        work.triangles += t;
+        work.maxTrianglesPerVpl = std::max(work.maxTrianglesPerVpl, t);
     }
 }
 

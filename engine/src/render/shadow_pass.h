@@ -8,8 +8,16 @@
 
 #include "lights/shadow_frame.h"
 #include "render/gpu_scene.h"
+#include "render/shadow_lod_choice.h"
 
 namespace irad {
+
+// What shadow maps were given: triangles submitted to the VPLs' cubes (each drawn by
+// instancing into up to 6 faces, where the rasteriser clips it from all but the faces it
+// crosses), the most any one cube was given, and the draws recorded.
+struct ShadowWork {
+    uint64_t triangles = 0, maxTrianglesPerVpl = 0, draws = 0;
+};
 
 class ShadowPass {
 public:
@@ -24,9 +32,10 @@ public:
     // Puts every slot in the layout the shading reads, once before the first record(): a pass
     // with fewer VPLs than slots leaves the others as they were.
     void recordInitialLayout(VkCommandBuffer cmd) const;
-    // Renders the maps of the `vplCount` VPLs at byte `vplOffset` into slots 0 .. vplCount - 1.
+    // Renders the maps of the `vplCount` VPLs at byte `vplOffset` into slots 0 .. vplCount - 1;
+    // views[s] is slot s's VPL, which picks the levels of large meshes (shadow_lod_choice.h).
     void record(VkCommandBuffer cmd, const GpuScene& scene, uint32_t vplOffset, uint32_t vplCount,
-                const ShadowFrame& frame) const;
+                const ShadowFrame& frame, const std::vector<ShadowView>& views, ShadowWork& work) const;
 
     // Every face of every slot, layer 6 slot + face (shade.frag picks the face itself).
     VkImageView layerArrayView() const { return depth_.view(); }
