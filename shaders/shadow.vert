@@ -5,7 +5,12 @@
 
 layout(location = 0) in vec3 inPosition;
 
-layout(std430, set = 0, binding = 0) readonly buffer Vpls { GpuVpl vpls[]; };
+// Records in a pass's window of the VPL buffer. A uniform block, not a storage buffer: llvmpipe
+// turns each storage-buffer component a vertex reads into a branchy loop over the lanes, a
+// uniform-block component into eight scalar loads (docs/performance-shading.md), and every
+// vertex of every face reads its VPL's frame.
+layout(constant_id = 0) const uint kPassStride = 1u;
+layout(std140, set = 0, binding = 0) uniform Vpls { GpuVpl vpls[kPassStride]; };
 layout(push_constant) uniform Push {
     mat4 model;
     float nearPlane;

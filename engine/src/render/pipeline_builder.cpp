@@ -101,7 +101,7 @@ Result<OwnedPipelineLayout> createPipelineLayout(const VulkanContext& ctx, const
 Result<OwnedPipeline> createGraphicsPipeline(const VulkanContext& ctx, const GraphicsPipelineDesc& d) {
     VkPipelineShaderStageCreateInfo stages[2]{};
     stages[0] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_VERTEX_BIT,
-                 d.vertex, "main", nullptr};
+                 d.vertex, "main", d.vertexSpecialization};
     stages[1] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_FRAGMENT_BIT,
                  d.fragment, "main", d.fragmentSpecialization};
     VkVertexInputBindingDescription binding{0, d.vertexInput.stride, VK_VERTEX_INPUT_RATE_VERTEX};

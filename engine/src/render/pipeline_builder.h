@@ -86,6 +86,7 @@ struct VertexInput {
 struct GraphicsPipelineDesc {
     VkShaderModule vertex = VK_NULL_HANDLE, fragment = VK_NULL_HANDLE;  // fragment null: depth only
     const VkSpecializationInfo* fragmentSpecialization = nullptr;
+    const VkSpecializationInfo* vertexSpecialization = nullptr;
     VertexInput vertexInput;
     VkPipelineLayout layout = VK_NULL_HANDLE;
     VkRenderPass renderPass = VK_NULL_HANDLE;

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "irad_shaders/shadow.vert.spv.h"
+#include "render/gpu_types.h"
 
 namespace irad {
 
@@ -74,7 +75,7 @@ Result<std::unique_ptr<ShadowPass>> ShadowPass::create(const VulkanContext& ctx,
     }
 
     auto setLayout = createSetLayout(
-        ctx, {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC, VK_SHADER_STAGE_VERTEX_BIT}});
+        ctx, {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, VK_SHADER_STAGE_VERTEX_BIT}});
     if (!setLayout) return setLayout.status();
     pass->setLayout_ = std::move(*setLayout);
     auto layout = createPipelineLayout(ctx, {pass->setLayout_.get()}, sizeof(ShadowPush), VK_SHADER_STAGE_VERTEX_BIT);
@@ -84,6 +85,10 @@ Result<std::unique_ptr<ShadowPass>> ShadowPass::create(const VulkanContext& ctx,
     if (!vs) return vs.status();
     GraphicsPipelineDesc pd;
     pd.vertex = vs->get();  // no fragment shader: the rasteriser writes the depth (shadow.vert)
+    const uint32_t passStride = uint32_t(passBytes / sizeof(GpuVpl));  // the uniform block's records
+    VkSpecializationMapEntry strideEntry{0, 0, sizeof(uint32_t)};
+    VkSpecializationInfo specialization{1, &strideEntry, sizeof(passStride), &passStride};
+    pd.vertexSpecialization = &specialization;
     pd.vertexInput.stride = kVertexStride;
     pd.vertexInput.attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0}};
     pd.layout = pass->layout_.get();
@@ -99,11 +104,11 @@ Result<std::unique_ptr<ShadowPass>> ShadowPass::create(const VulkanContext& ctx,
     if (!pipeline) return pipeline.status();
     pass->pipeline_ = std::move(*pipeline);
 
-    auto set = createDescriptorSet(ctx, pass->setLayout_.get(), {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC, 1}});
+    auto set = createDescriptorSet(ctx, pass->setLayout_.get(), {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, 1}});
     if (!set) return set.status();
     pass->set_ = std::move(*set);
     VkDescriptorBufferInfo info{vpls, 0, passBytes};
-    writeBufferDescriptors(ctx, pass->set_.set, 0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC, &info, 1);
+    writeBufferDescriptors(ctx, pass->set_.set, 0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, &info, 1);
     return pass;
 }
 
