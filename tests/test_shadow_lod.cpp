@@ -76,7 +76,7 @@ ShadowView viewAt(glm::vec3 position, glm::vec3 normal, bool hemisphere) {
 }
 
 TEST(ShadowLod, SmallMeshesAreDrawnExactly) {
-    const TestMesh m = sheet(20);  // 800 triangles
+    const TestMesh m = sheet(11);  // 242 triangles
     const ShadowMesh s = buildShadowMesh(m.positions, m.indices);
     EXPECT_FALSE(s.simplified());
     ASSERT_EQ(s.whole.levels.size(), 1u);

@@ -36,8 +36,10 @@ struct ShadowMesh {
     bool simplified() const { return whole.levels.size() > 1 || !chunks.empty(); }
 };
 
-// Meshes below this many triangles are drawn exactly: their draws cost more than their triangles.
-inline constexpr size_t kShadowLodMinTriangles = 2048;
+// Meshes below this many triangles are drawn exactly, in one draw for all of a render pass's
+// VPLs: a simplified mesh is one draw per VPL, which on lavapipe costs about what 50 drawn
+// triangles do (docs/large-scenes.md).
+inline constexpr size_t kShadowLodMinTriangles = 256;
 // Triangles a chunk holds (the last of a mesh may hold up to twice as many).
 inline constexpr size_t kShadowChunkTriangles = 1024;
 
