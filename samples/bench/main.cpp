@@ -327,9 +327,12 @@ uint64_t vplsInFirstPasses(uint64_t vplCount, uint32_t passCount, uint32_t k) {
     return n;
 }
 
-void iradSession(benchmark::State& st, uint64_t tris, uint32_t size, uint32_t paths, uint32_t passes) {
+// shadowLod: RenderSettings::shadowLevelsOfDetail (false: every triangle into every map).
+void iradSession(benchmark::State& st, uint64_t tris, uint32_t size, uint32_t paths, uint32_t passes,
+                 bool shadowLod = true) {
     Env& e = env();
-    std::string key = std::to_string(tris) + "/" + std::to_string(size) + "/" + std::to_string(paths);
+    std::string key = std::to_string(tris) + "/" + std::to_string(size) + "/" + std::to_string(paths) +
+                      (shadowLod ? "" : "/exact");
     auto& session = e.sessions[key];
     if (!session) {
         SceneData& d = sceneData(tris);
@@ -338,6 +341,7 @@ void iradSession(benchmark::State& st, uint64_t tris, uint32_t size, uint32_t pa
         rs.paths = paths;
         rs.shadowResolution = kShadowRes;
         rs.vplsPerBatch = kBatch;
+        rs.shadowLevelsOfDetail = shadowLod;
         auto s = e.renderer->beginSession(d.scene, rs);
         if (!s) fail(s.message());
         session = std::move(*s);
@@ -364,7 +368,9 @@ void iradSession(benchmark::State& st, uint64_t tris, uint32_t size, uint32_t pa
         double n = double(std::max<uint64_t>(vpls, 1));
         double shadow = after.shadowSeconds - before.shadowSeconds;
         double shading = after.shadingSeconds - before.shadingSeconds;
-        t.add({{"shadow_ts_us/vpl", 1e6 * shadow / n},
+        double triangles = double(after.shadowTriangles - before.shadowTriangles);
+        t.add({{"shadow_tris/vpl", triangles / n},
+               {"shadow_ts_us/vpl", 1e6 * shadow / n},
                {"shading_ts_us/vpl", 1e6 * shading / n},
                {"wall_us/vpl", 1e6 * wall / n},
                {"cpu_us/vpl", 1e6 * cpu / n},
@@ -492,6 +498,12 @@ void registerAll() {
         uint32_t passes = tris >= 1000000 ? 1 : 2;
         gpu(RegisterBenchmark(("irad/session/" + n + "/512/paths:" + std::to_string(paths)).c_str(),
                               [tris, paths, passes](benchmark::State& st) { iradSession(st, tris, kImage, paths, passes); }),
+            1);
+        // The same without the shadow maps' levels of detail: what they save.
+        gpu(RegisterBenchmark(("irad/session/" + n + "/512/paths:" + std::to_string(paths) + "+lod:off").c_str(),
+                              [tris, paths, passes](benchmark::State& st) {
+                                  iradSession(st, tris, kImage, paths, passes, false);
+                              }),
             1);
         gpu(RegisterBenchmark(("floor/embree/" + n + "/threads:2").c_str(),
                               [tris](benchmark::State& st) { floorEmbree(st, tris, 2); }),
@@ -685,13 +697,14 @@ void printSummary(const std::string& loadStart, const std::string& device) {
     o << "\nTriangle count (a sphere in the box, 512^2, 256^2 maps; us per cube or VPL)\n";
     o << "| triangles | floor 5-face cpu | floor ts | irad-method probe cpu | probe ts | irad shadow ts | irad / floor (ts) | "
          "irad / probe (ts) | floor G-buffer cpu ms | irad cpu us/VPL | irad wall us/VPL | Embree Mrays/cpu-s | "
-         "walk Mrays/cpu-s |\n";
-    o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+         "walk Mrays/cpu-s | shadow tris/VPL | exact: irad shadow ts | exact: tris/VPL |\n";
+    o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (uint64_t t : kTriangleSweep) {
         std::string n = triName(t);
-        std::string sess;
+        std::string sess, exact;  // with the shadow maps' levels of detail, and without
         for (auto& entry : gMedians)
-            if (entry.first.rfind("irad/session/" + n + "/", 0) == 0) sess = entry.first;
+            if (entry.first.rfind("irad/session/" + n + "/", 0) == 0)
+                (entry.first.find("+lod:off") == std::string::npos ? sess : exact) = entry.first;
         std::string f = "floor/shadow/" + n + "/layered/faces:5";
         std::string pr = "probe/shadow/" + n + "/layered/faces:6+vscull+lineardepth";
         double ft = get(f, "ts_us/cube"), it = get(sess, "shadow_ts_us/vpl"), pt = get(pr, "ts_us/cube");
@@ -700,7 +713,8 @@ void printSummary(const std::string& loadStart, const std::string& device) {
           << ratio(it, pt) << " | " << fmt(1e-3 * get("floor/gbuffer/" + n + "/512", "cpu_us/pass")) << " | "
           << fmt(get(sess, "cpu_us/vpl")) << " | " << fmt(get(sess, "wall_us/vpl")) << " | "
           << fmt(get("floor/embree/" + n + "/threads:2", "Mrays/cpu_s")) << " | "
-          << fmt(get("irad/walk/" + n + "/threads:2", "Mrays/cpu_s")) << " |\n";
+          << fmt(get("irad/walk/" + n + "/threads:2", "Mrays/cpu_s")) << " | " << fmt(get(sess, "shadow_tris/vpl"))
+          << " | " << fmt(get(exact, "shadow_ts_us/vpl")) << " | " << fmt(get(exact, "shadow_tris/vpl")) << " |\n";
     }
 
     o << "\nImage size (Cornell, 256 paths, 4 passes; floor shading = 32-light pass + G-buffer / 32; us per VPL)\n";

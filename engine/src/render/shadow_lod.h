@@ -40,7 +40,7 @@ struct ShadowMesh {
 // VPLs: a simplified mesh is one draw per VPL, which on lavapipe costs about what 50 drawn
 // triangles do (docs/large-scenes.md).
 inline constexpr size_t kShadowLodMinTriangles = 256;
-// Triangles a chunk holds (the last of a mesh may hold up to twice as many).
+// Triangles a chunk holds at least (a mesh of n triangles is cut into n / this equal chunks).
 inline constexpr size_t kShadowChunkTriangles = 1024;
 
 // Levels for the primitive `positions` / `indices` (triangle list). Vertices that share a
