@@ -1,5 +1,5 @@
 // The library API as a host engine meets it: reading a failed Result stops with its message
-// instead of handing out garbage, a scene built in code with default materials is lit (glTF's
+// instead of handing out garbage, failures carry an error code by kind, a scene built in code with default materials is lit (glTF's
 // metallic default is the loader's business), errors name the setting that is wrong rather
 // than a command-line flag, and a long reference reports its progress within rows.
 #include <gtest/gtest.h>
@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "irad/compare.h"
 #include "irad/dynamic.h"
 #include "irad/reference.h"
 #include "irad/renderer.h"
@@ -99,6 +100,28 @@ TEST(InCodeMaterials, TheDefaultMaterialIsDiffuse) {
     EXPECT_GT(floor / double(floorPixels), 0.05) << "a floor of Material{} came out black";
 }
 
+// A host tells failures apart by their code: each kind it can meet carries its own, and a
+// success carries none.
+TEST(ErrorCodes, EachKindOfFailureCarriesItsCode) {
+    EXPECT_EQ(Status().code(), ErrorCode::None);
+    EXPECT_EQ(loadGltf("/nonexistent/scene.gltf").code(), ErrorCode::File);
+    Scene dark = cornellBox();
+    for (Material& m : dark.materials) m.emissive = {0, 0, 0};
+    RenderSettings s;
+    s.width = s.height = 8;
+    s.paths = 4;
+    s.shadowResolution = 16;
+    auto unlit = test::sharedRenderer().render(dark, s);
+    ASSERT_FALSE(unlit.ok());
+    EXPECT_EQ(unlit.code(), ErrorCode::InvalidScene) << unlit.message();
+    Image a(4, 4), b(8, 8);
+    auto mismatch = compareImages(a, b);
+    ASSERT_FALSE(mismatch.ok());
+    EXPECT_EQ(mismatch.code(), ErrorCode::InvalidSettings) << mismatch.message();
+    EXPECT_EQ(Status::failure("a host's own").code(), ErrorCode::Other);
+    EXPECT_STREQ(errorCodeName(ErrorCode::File), "file");
+}
+
 // What RenderSettings check rejects, named as RenderSettings members, never as options.
 TEST(SettingNames, RenderErrorsNameTheSetting) {
     struct Case {
@@ -121,6 +144,7 @@ TEST(SettingNames, RenderErrorsNameTheSetting) {
         c.set(s);
         auto image = test::sharedRenderer().render(cornellBox(), s);
         ASSERT_FALSE(image.ok()) << c.named;
+        EXPECT_EQ(image.code(), ErrorCode::InvalidSettings) << image.message();
         EXPECT_NE(image.message().find(c.named), std::string::npos) << image.message();
         EXPECT_EQ(image.message().find("--"), std::string::npos) << image.message();
     }

@@ -21,7 +21,7 @@ bool endsWith(const std::string& s, const std::string& tail) {
     return true;
 }
 
-Status fileFailure(const std::string& path, const std::string& what) { return Status::failure(path + ": " + what); }
+Status fileFailure(const std::string& path, const std::string& what) { return Status::failure(ErrorCode::File, path + ": " + what); }
 
 Result<EnvironmentMap> readExrMap(const std::string& path) {
     auto image = readExr(path);

@@ -43,17 +43,17 @@ std::optional<PixelLocation> firstNonFinitePixel(const Image& image) {
 Status checkFinite(const Image& image, const char* role) {
     const std::optional<PixelLocation> bad = firstNonFinitePixel(image);
     if (!bad) return {};
-    return Status::failure(std::string(role) + " has a non-finite value at pixel (" +
+    return Status::failure(ErrorCode::Numerical, std::string(role) + " has a non-finite value at pixel (" +
                            std::to_string(bad->x) + ", " + std::to_string(bad->y) + ")");
 }
 
 Status checkSameShape(const Image& image, const Image& reference) {
     if (image.width != reference.width || image.height != reference.height)
-        return Status::failure("image is " + sizeText(image) + " but reference is " +
+        return Status::failure(ErrorCode::InvalidSettings, "image is " + sizeText(image) + " but reference is " +
                                sizeText(reference));
     if (!storageMatchesSize(image) || !storageMatchesSize(reference))
-        return Status::failure("pixel storage does not match the image size");
-    if (pixelCount(image) == 0) return Status::failure("images are empty");
+        return Status::failure(ErrorCode::InvalidSettings, "pixel storage does not match the image size");
+    if (pixelCount(image) == 0) return Status::failure(ErrorCode::InvalidSettings, "images are empty");
     return {};
 }
 
@@ -147,7 +147,7 @@ std::vector<uint8_t> litMask(const Image& reference, float threshold, bool emitt
 Result<ErrorMetrics> compareOver(const Image& image, const Image& reference, bool emitterMargin) {
     if (Status s = checkComparable(image, reference); !s) return s;
     const double rbar = meanColour(reference);
-    if (!(rbar > 0)) return Status::failure("reference has no energy");
+    if (!(rbar > 0)) return Status::failure(ErrorCode::InvalidSettings, "reference has no energy");
     const std::vector<uint8_t> inLitSet = litMask(reference, litThreshold(reference), emitterMargin);
     const double bias = relMseBias(rbar);
 

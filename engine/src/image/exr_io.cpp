@@ -28,7 +28,7 @@ constexpr size_t kChannels = 4;
 constexpr const char* kChannelNames[kChannels] = {"R", "G", "B", "A"};
 
 Status fileFailure(const std::string& path, const std::string& what) {
-    return Status::failure(path + ": " + what);
+    return Status::failure(ErrorCode::File, path + ": " + what);
 }
 
 // Interleaved RGBA slices over the image's storage; `base` is the first float of the pixel at

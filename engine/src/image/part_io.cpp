@@ -99,7 +99,7 @@ Imf::FrameBuffer frameBufferFor(const std::vector<Layer>& layers, const Imath::B
     return fb;
 }
 
-Status failure(const std::string& path, const std::string& what) { return Status::failure(path + ": " + what); }
+Status failure(const std::string& path, const std::string& what) { return Status::failure(ErrorCode::File, path + ": " + what); }
 
 bool parseU64(const std::string& text, uint64_t& out) {
     if (text.empty() || text.size() > 20) return false;
@@ -356,9 +356,9 @@ Status PartSum::add(const RenderPart& p, const std::string& path) {
     const size_t values = size_t(p.width) * p.height * 4;
     if (values == 0 || p.accumulation.rgba.size() != values || (p.interleave > 1 && p.emission.rgba.size() != values) ||
         (!p.gbuffer.empty() && p.gbuffer.size() != 4))
-        return Status::failure(path + ": its images do not match its size");
+        return Status::failure(ErrorCode::File, path + ": its images do not match its size");
     for (const Image& g : p.gbuffer)
-        if (g.rgba.size() != values) return Status::failure(path + ": its images do not match its size");
+        if (g.rgba.size() != values) return Status::failure(ErrorCode::File, path + ": its images do not match its size");
     if (!st.started) {
         st.started = true;
         st.first = headerOf(p);
@@ -386,24 +386,24 @@ Status PartSum::add(const RenderPart& p, const std::string& path) {
                                                    "): the same settings gave other VPLs (another build or machine?)"
                           : key == "version"    ? "another irad build (" + a + ", not " + b + ")"
                                                 : key + " " + a + ", not " + b;
-        return Status::failure(path + ": not a part of the render " + st.firstPath + " belongs to: " + why);
+        return Status::failure(ErrorCode::InvalidSettings, path + ": not a part of the render " + st.firstPath + " belongs to: " + why);
     }
     if (p.shard.count != shards)
-        return Status::failure(path + ": shard " + std::to_string(p.shard.index) + "/" + std::to_string(p.shard.count) +
+        return Status::failure(ErrorCode::InvalidSettings, path + ": shard " + std::to_string(p.shard.index) + "/" + std::to_string(p.shard.count) +
                                ", but " + st.firstPath + " is one of " + std::to_string(shards));
     if (st.seen[p.shard.index] >= 0)
-        return Status::failure(path + ": shard " + std::to_string(p.shard.index) + "/" + std::to_string(shards) +
+        return Status::failure(ErrorCode::InvalidSettings, path + ": shard " + std::to_string(p.shard.index) + "/" + std::to_string(shards) +
                                " again (also " + st.paths[size_t(st.seen[p.shard.index])] + ")");
     const uint64_t f = uint64_t(p.passes) * p.shard.index / shards;
     const uint64_t e = uint64_t(p.passes) * (p.shard.index + 1) / shards;
     if (p.passes != first.passes || p.firstPass != f || p.passCount != e - f || p.width != first.width ||
         p.height != first.height || p.interleave != first.interleave || p.totalVplCount != first.totalVplCount ||
         p.vplSetHash != first.vplSetHash)
-        return Status::failure(path + ": its passes, size or counts do not fit shard " + std::to_string(p.shard.index) +
+        return Status::failure(ErrorCode::InvalidSettings, path + ": its passes, size or counts do not fit shard " + std::to_string(p.shard.index) +
                                "/" + std::to_string(shards) + " of " + st.firstPath + "'s render");
     if (!p.gbuffer.empty()) {
         if (st.gbufferPart >= 0)
-            return Status::failure(path + ": carries the G-buffer of the render's last pass, as " +
+            return Status::failure(ErrorCode::InvalidSettings, path + ": carries the G-buffer of the render's last pass, as " +
                                    st.paths[size_t(st.gbufferPart)] + " does (only one part can)");
         st.gbufferPart = int(st.paths.size());
         st.gbuffer = p.gbuffer;
@@ -420,7 +420,7 @@ Status PartSum::add(const RenderPart& p, const std::string& path) {
 
 Result<RenderPart> PartSum::result() const {
     const State& st = *state_;
-    if (!st.started) return Status::failure("merge: no parts given");
+    if (!st.started) return Status::failure(ErrorCode::InvalidSettings, "merge: no parts given");
     const RenderPart& first = st.first;
     const uint32_t shards = first.shard.count;
     std::vector<uint32_t> missing;
@@ -430,16 +430,16 @@ Result<RenderPart> PartSum::result() const {
         std::string list;
         for (size_t j = 0; j < missing.size() && j < 8; ++j) list += (j ? ", " : "") + std::to_string(missing[j]);
         if (missing.size() > 8) list += ", ...";
-        return Status::failure(st.firstPath + ": its render has " + std::to_string(shards) + " shards and " +
+        return Status::failure(ErrorCode::InvalidSettings, st.firstPath + ": its render has " + std::to_string(shards) + " shards and " +
                                std::to_string(missing.size()) + " of them " + (missing.size() == 1 ? "is" : "are") +
                                " missing (shard " + list + "); " + std::to_string(st.paths.size()) + " parts given");
     }
     if (st.vpls != first.totalVplCount || st.passes != first.passes)
-        return Status::failure(st.firstPath + ": the parts hold " + std::to_string(st.vpls) + " VPLs in " +
+        return Status::failure(ErrorCode::InvalidSettings, st.firstPath + ": the parts hold " + std::to_string(st.vpls) + " VPLs in " +
                                std::to_string(st.passes) + " passes, their render " +
                                std::to_string(first.totalVplCount) + " in " + std::to_string(first.passes));
     if (first.interleave > 1 && st.gbufferPart < 0)
-        return Status::failure(st.firstPath + ": interleaved render, but no part carries the G-buffer its resolve reads");
+        return Status::failure(ErrorCode::InvalidSettings, st.firstPath + ": interleaved render, but no part carries the G-buffer its resolve reads");
     RenderPart sum = first;
     sum.shard = Shard{0, 1};
     sum.firstPass = 0;

@@ -21,7 +21,7 @@ namespace {
 constexpr int kPreviewChannels = 3;
 
 Status fileFailure(const std::string& path, const std::string& what) {
-    return Status::failure(path + ": " + what);
+    return Status::failure(ErrorCode::File, path + ": " + what);
 }
 
 std::vector<uint8_t> previewPixels(const Image& image, float exposure) {

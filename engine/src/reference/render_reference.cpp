@@ -45,11 +45,11 @@ void renderPixel(const PathTracer& tracer, const CameraRays& camera, const Refer
 
 Status checkSettings(const ReferenceSettings& s) {
     if (s.width == 0 || s.height == 0)
-        return Status::failure("reference: the image size must be at least 1 x 1, got " + std::to_string(s.width) +
+        return Status::failure(ErrorCode::InvalidSettings, "reference: the image size must be at least 1 x 1, got " + std::to_string(s.width) +
                                " x " + std::to_string(s.height));
-    if (s.samplesPerPixel == 0) return Status::failure("reference: samples per pixel must be at least 1");
+    if (s.samplesPerPixel == 0) return Status::failure(ErrorCode::InvalidSettings, "reference: samples per pixel must be at least 1");
     if (s.maxDepth < -1)
-        return Status::failure("reference: max depth must be -1 (unbounded) or at least 0, got " +
+        return Status::failure(ErrorCode::InvalidSettings, "reference: max depth must be -1 (unbounded) or at least 0, got " +
                                std::to_string(s.maxDepth));
     return {};
 }
@@ -68,7 +68,7 @@ Result<Image> renderReference(const Scene& scene, const ReferenceSettings& setti
     AreaLights areaLights(geometry);
     PathTracer tracer(geometry, **rays, areaLights, settings.maxDepth, usesGltfBrdf(geometry, settings.brdf));
     // validateScene accepts an emissive factor whose texture is black everywhere; that is no light.
-    if (!tracer.hasLight()) return Status::failure(scene.source + ": the scene has no light with non-zero power");
+    if (!tracer.hasLight()) return Status::failure(ErrorCode::InvalidScene, scene.source + ": the scene has no light with non-zero power");
     CameraRays cameraRays(*camera, settings.width, settings.height);
 
     Image image(settings.width, settings.height);

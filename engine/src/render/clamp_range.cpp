@@ -11,7 +11,7 @@ Status checkClamp(float clamp) {
     s << "RenderSettings::clamp " << clamp << " is outside 0.." << kMaxClamp
       << " (a clamp distance clamp * R beyond the scene's diameter 2 R leaves no pair of points farther apart "
          "than it: every pair would be clamped)";
-    return Status::failure(s.str());
+    return Status::failure(ErrorCode::InvalidSettings, s.str());
 }
 
 }  // namespace irad

@@ -89,18 +89,18 @@ Status GpuScene::updateTransforms(const SceneGeometry& geometry) {
     size_t k = 0;
     for (const PreparedInstance& inst : geometry.instances()) {
         if (inst.mesh < 0 || size_t(inst.mesh) >= geometry.meshes().size())
-            return Status::failure("GPU scene: an instance's mesh is out of range");
+            return Status::failure(ErrorCode::Internal, "GPU scene: an instance's mesh is out of range");
         for (const PreparedPrimitive& p : geometry.meshes()[inst.mesh].primitives) {
             if (p.triangleCount() == 0) continue;
             if (k >= draws_.size() || draws_[k].indexCount != uint32_t(p.triangleCount() * 3))
-                return Status::failure("GPU scene: the scene's instances are not the ones uploaded");
+                return Status::failure(ErrorCode::Internal, "GPU scene: the scene's instances are not the ones uploaded");
             draws_[k].model = inst.toWorld;
             draws_[k].normalMatrix = inst.normalToWorld;
             draws_[k].mirrored = inst.mirrored;
             ++k;
         }
     }
-    if (k != draws_.size()) return Status::failure("GPU scene: the scene's instances are not the ones uploaded");
+    if (k != draws_.size()) return Status::failure(ErrorCode::Internal, "GPU scene: the scene's instances are not the ones uploaded");
     return {};
 }
 
@@ -231,7 +231,7 @@ Status GpuScene::uploadTextures(const VulkanContext& ctx, const SceneGeometry& g
             auto view = textureView(ctx, scene, slots[k]->image, srgb[k]);
             if (!view) return view.status();
             VkSampler sampler = samplerFor(ctx, *slots[k]);
-            if (!sampler) return Status::failure("Vulkan: vkCreateSampler failed");
+            if (!sampler) return Status::failure(ErrorCode::Vulkan, "Vulkan: vkCreateSampler failed");
             infos[k] = {sampler, *view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
         }
         VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};

@@ -192,7 +192,7 @@ const char* samplerName(SamplerKind kind) { return kSamplerNames[size_t(kind)]; 
 Result<SamplerKind> parseSampler(const std::string& name) {
     for (size_t k = 0; k < kSamplerNames.size(); ++k)
         if (name == kSamplerNames[k]) return SamplerKind(k);
-    return Status::failure("unknown sampler '" + name +
+    return Status::failure(ErrorCode::InvalidSettings, "unknown sampler '" + name +
                            "' (expected halton, hammersley, scrambled or random)");
 }
 

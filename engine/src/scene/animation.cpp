@@ -228,12 +228,12 @@ Status validateAnimation(const Scene& scene) {
     for (size_t i = 0; i < n; ++i) {
         const SceneNode& node = scene.nodes[i];
         if (node.parent < -1 || node.parent >= int(n))
-            return Status::failure(scene.source + ": " + nodeName(i) + " has parent " + std::to_string(node.parent) +
+            return Status::failure(ErrorCode::InvalidScene, scene.source + ": " + nodeName(i) + " has parent " + std::to_string(node.parent) +
                                    ", out of range (nodes: " + std::to_string(n) + ")");
         auto check = [&](const std::vector<int>& items, size_t count, const char* what) -> Status {
             for (int item : items)
                 if (item < 0 || size_t(item) >= count)
-                    return Status::failure(scene.source + ": " + nodeName(i) + " places " + what + " " +
+                    return Status::failure(ErrorCode::InvalidScene, scene.source + ": " + nodeName(i) + " places " + what + " " +
                                            std::to_string(item) + ", out of range (" + what + "s: " +
                                            std::to_string(count) + ")");
             return {};
@@ -243,47 +243,47 @@ Status validateAnimation(const Scene& scene) {
         if (Status s = check(node.cameras, scene.cameras.size(), "camera"); !s) return s;
         for (float v : {node.translation.x, node.translation.y, node.translation.z, node.rotation.x, node.rotation.y,
                         node.rotation.z, node.rotation.w, node.scale.x, node.scale.y, node.scale.z})
-            if (!finite(v)) return Status::failure(scene.source + ": " + nodeName(i) + " has a non-finite rest pose");
+            if (!finite(v)) return Status::failure(ErrorCode::InvalidScene, scene.source + ": " + nodeName(i) + " has a non-finite rest pose");
     }
     // Cycles: from every node, a climb of more than n steps has met some node twice.
     for (size_t i = 0; i < n; ++i) {
         size_t steps = 0;
         for (int k = scene.nodes[i].parent; k >= 0; k = scene.nodes[size_t(k)].parent)
-            if (++steps > n) return Status::failure(scene.source + ": the node hierarchy has a cycle through " + nodeName(i));
+            if (++steps > n) return Status::failure(ErrorCode::InvalidScene, scene.source + ": the node hierarchy has a cycle through " + nodeName(i));
     }
     for (size_t a = 0; a < scene.animations.size(); ++a)
         for (size_t ci = 0; ci < scene.animations[a].channels.size(); ++ci) {
             const AnimationChannel& c = scene.animations[a].channels[ci];
             const std::string who = describeChannel(scene, a, ci);
             if (c.node < 0 || size_t(c.node) >= n)
-                return Status::failure(who + " targets node " + std::to_string(c.node) + ", out of range (nodes: " +
+                return Status::failure(ErrorCode::InvalidScene, who + " targets node " + std::to_string(c.node) + ", out of range (nodes: " +
                                        std::to_string(n) + ")");
             if (scene.nodes[size_t(c.node)].hasMatrix)
-                return Status::failure(who + " targets " + nodeName(size_t(c.node)) +
+                return Status::failure(ErrorCode::InvalidScene, who + " targets " + nodeName(size_t(c.node)) +
                                        ", which has a matrix (glTF: animated nodes must use TRS)");
-            if (c.times.empty()) return Status::failure(who + " has no keys");
+            if (c.times.empty()) return Status::failure(ErrorCode::InvalidScene, who + " has no keys");
             for (size_t k = 0; k < c.times.size(); ++k) {
                 if (!finite(c.times[k]))
-                    return Status::failure(who + " has a non-finite key time at key " + std::to_string(k));
+                    return Status::failure(ErrorCode::InvalidScene, who + " has a non-finite key time at key " + std::to_string(k));
                 if (k > 0 && !(c.times[k] > c.times[k - 1]))
-                    return Status::failure(who + " has key times that do not increase strictly (key " +
+                    return Status::failure(ErrorCode::InvalidScene, who + " has key times that do not increase strictly (key " +
                                            std::to_string(k) + ": " + std::to_string(c.times[k]) + " after " +
                                            std::to_string(c.times[k - 1]) + ")");
             }
             const size_t groups = (c.interpolation == Interpolation::CubicSpline ? 3 : 1) * c.times.size();
             if (c.values.size() != groups * c.components())
-                return Status::failure(who + " (" + pathName(c.path) + ", " + interpolationName(c.interpolation) +
+                return Status::failure(ErrorCode::InvalidScene, who + " (" + pathName(c.path) + ", " + interpolationName(c.interpolation) +
                                        ") has " + std::to_string(c.values.size()) + " values for " +
                                        std::to_string(c.times.size()) + " keys; expected " +
                                        std::to_string(groups * c.components()));
             for (float v : c.values)
-                if (!finite(v)) return Status::failure(who + " has a non-finite value");
+                if (!finite(v)) return Status::failure(ErrorCode::InvalidScene, who + " has a non-finite value");
             if (c.path == AnimationPath::Rotation)
                 for (size_t k = 0; k < c.times.size(); ++k) {
                     size_t g = c.interpolation == Interpolation::CubicSpline ? 3 * k + 1 : k;
                     double len2 = 0;
                     for (size_t j = 0; j < 4; ++j) len2 += double(c.values[4 * g + j]) * c.values[4 * g + j];
-                    if (!(len2 > 0)) return Status::failure(who + " has a zero rotation quaternion at key " + std::to_string(k));
+                    if (!(len2 > 0)) return Status::failure(ErrorCode::InvalidScene, who + " has a zero rotation quaternion at key " + std::to_string(k));
                 }
         }
     return {};
@@ -312,14 +312,14 @@ Status poseScene(Scene& scene, double t) {
                 d = glm::normalize(d);
                 light.direction = {float(d.x), float(d.y), float(d.z)};
             } else if (light.type != LightType::Point) {
-                return Status::failure(scene.source + ": at t = " + std::to_string(t) + " node " + std::to_string(i) +
+                return Status::failure(ErrorCode::InvalidScene, scene.source + ": at t = " + std::to_string(t) + " node " + std::to_string(i) +
                                        " collapses the direction of light " + std::to_string(li));
             }
         }
         for (int ci : node.cameras) {
             glm::dmat4 frame;
             if (!orthonormalFrame(m, frame))
-                return Status::failure(scene.source + ": at t = " + std::to_string(t) + " node " + std::to_string(i) +
+                return Status::failure(ErrorCode::InvalidScene, scene.source + ": at t = " + std::to_string(t) + " node " + std::to_string(i) +
                                        " gives camera " + std::to_string(ci) + " a degenerate transform");
             scene.cameras[size_t(ci)].cameraToWorld = toMat4(frame);
         }

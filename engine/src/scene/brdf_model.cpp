@@ -21,13 +21,13 @@ const char* clampKindName(ClampKind kind) { return kind == ClampKind::Distance ?
 Result<ClampKind> parseClampKind(const std::string& name) {
     if (name == "geometry") return ClampKind::GeometryTerm;
     if (name == "distance") return ClampKind::Distance;
-    return Status::failure("unknown clamp kind '" + name + "' (expected geometry or distance)");
+    return Status::failure(ErrorCode::InvalidSettings, "unknown clamp kind '" + name + "' (expected geometry or distance)");
 }
 
 Result<BrdfModel> parseBrdfModel(const std::string& name) {
     for (size_t k = 0; k < kBrdfNames.size(); ++k)
         if (name == kBrdfNames[k]) return BrdfModel(k);
-    return Status::failure("unknown BRDF '" + name + "' (expected auto, diffuse or gltf)");
+    return Status::failure(ErrorCode::InvalidSettings, "unknown BRDF '" + name + "' (expected auto, diffuse or gltf)");
 }
 
 bool isPurelyDiffuse(const Scene& scene, const Material& material) {

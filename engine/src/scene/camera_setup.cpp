@@ -36,7 +36,7 @@ Result<CameraSetup> cameraFor(const SceneGeometry& geometry, int cameraIndex) {
     c.nearPlane = 1e-4f * geometry.radius();
     if (scene.cameras.empty()) {
         if (cameraIndex != 0)
-            return Status::failure(scene.source + ": camera " + std::to_string(cameraIndex) +
+            return Status::failure(ErrorCode::InvalidSettings, scene.source + ": camera " + std::to_string(cameraIndex) +
                                    " asked for, but the scene has no camera");
         c.yfov = glm::radians(45.0f);
         float distance = geometry.radius() / std::sin(0.5f * c.yfov);
@@ -46,7 +46,7 @@ Result<CameraSetup> cameraFor(const SceneGeometry& geometry, int cameraIndex) {
         return c;
     }
     if (cameraIndex < 0 || size_t(cameraIndex) >= scene.cameras.size())
-        return Status::failure(scene.source + ": camera " + std::to_string(cameraIndex) + " does not exist (the scene has " +
+        return Status::failure(ErrorCode::InvalidSettings, scene.source + ": camera " + std::to_string(cameraIndex) + " does not exist (the scene has " +
                                std::to_string(scene.cameras.size()) + ")");
     const Camera& cam = scene.cameras[cameraIndex];
     glm::mat4 toWorld = toGlm(cam.cameraToWorld);

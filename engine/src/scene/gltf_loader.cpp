@@ -106,19 +106,19 @@ bool hasGlbExtension(const std::string& path) {
 
 Result<std::vector<unsigned char>> readWholeFile(const std::string& path) {
     std::error_code error;
-    if (!std::filesystem::exists(path, error)) return Status::failure(path + ": no such file");
+    if (!std::filesystem::exists(path, error)) return Status::failure(ErrorCode::File, path + ": no such file");
     if (std::filesystem::is_directory(path, error))
-        return Status::failure(path + ": is a directory, not a glTF file");
+        return Status::failure(ErrorCode::File, path + ": is a directory, not a glTF file");
     std::ifstream in(path, std::ios::binary | std::ios::ate);
     const std::streamoff size = in ? std::streamoff(in.tellg()) : -1;
-    if (size < 0) return Status::failure(path + ": could not be opened");
-    if (size == 0) return Status::failure(path + ": the file is empty");
+    if (size < 0) return Status::failure(ErrorCode::File, path + ": could not be opened");
+    if (size == 0) return Status::failure(ErrorCode::File, path + ": the file is empty");
     // tinygltf takes the length as an unsigned int.
     if (uint64_t(size) > std::numeric_limits<unsigned int>::max())
-        return Status::failure(path + ": larger than 4 GiB, which glTF readers cannot take");
+        return Status::failure(ErrorCode::File, path + ": larger than 4 GiB, which glTF readers cannot take");
     std::vector<unsigned char> bytes(static_cast<size_t>(size));
     in.seekg(0);
-    if (!in.read(reinterpret_cast<char*>(bytes.data()), size)) return Status::failure(path + ": could not be read");
+    if (!in.read(reinterpret_cast<char*>(bytes.data()), size)) return Status::failure(ErrorCode::File, path + ": could not be read");
     return bytes;
 }
 
@@ -127,15 +127,15 @@ Result<std::vector<unsigned char>> readWholeFile(const std::string& path) {
 Status checkGlbHeader(const std::string& path, const std::vector<unsigned char>& bytes) {
     const size_t headerSize = 12;
     if (bytes.size() < headerSize)
-        return Status::failure(path + ": truncated GLB: " + std::to_string(bytes.size()) +
+        return Status::failure(ErrorCode::File, path + ": truncated GLB: " + std::to_string(bytes.size()) +
                                " bytes, fewer than the 12-byte header");
     uint32_t version = littleEndian32(bytes.data() + 4);
     if (version != 2)
-        return Status::failure(path + ": GLB version " + std::to_string(version) +
+        return Status::failure(ErrorCode::File, path + ": GLB version " + std::to_string(version) +
                                "; only glTF 2.0 is supported");
     uint32_t declared = littleEndian32(bytes.data() + 8);
     if (declared > bytes.size())
-        return Status::failure(path + ": truncated GLB: the header declares " +
+        return Status::failure(ErrorCode::File, path + ": truncated GLB: the header declares " +
                                std::to_string(declared) + " bytes but the file has " +
                                std::to_string(bytes.size()));
     return {};
@@ -163,7 +163,7 @@ Result<ParsedFile> parseGltf(const std::string& path) {
     if (!bytes) return bytes.status();
     bool binary = hasGlbMagic(*bytes);
     if (!binary && hasGlbExtension(path))
-        return Status::failure(path + ": not a binary glTF file (it does not start with 'glTF')");
+        return Status::failure(ErrorCode::File, path + ": not a binary glTF file (it does not start with 'glTF')");
     if (binary) {
         Status header = checkGlbHeader(path, *bytes);
         if (!header) return header;
@@ -190,7 +190,7 @@ Result<ParsedFile> parseGltf(const std::string& path) {
     }
     if (!loaded) {
         std::string reason = abbreviated(firstLineTrimmed(error.empty() ? parsed.warnings : error));
-        return Status::failure(path + ": " + (reason.empty() ? "tinygltf could not read it" : reason));
+        return Status::failure(ErrorCode::File, path + ": " + (reason.empty() ? "tinygltf could not read it" : reason));
     }
     return parsed;
 }
@@ -340,7 +340,7 @@ public:
     Result<Scene> convert();
 
 private:
-    Status fail(const std::string& what) const { return Status::failure(path_ + ": " + what); }
+    Status fail(const std::string& what) const { return Status::failure(ErrorCode::InvalidScene, path_ + ": " + what); }
 
     Status checkRequiredExtensions() const;
 
@@ -1207,7 +1207,7 @@ Result<Scene> loadGltf(const std::string& path) {
         if (!parsed) return parsed.status();
         return GltfConverter(*parsed, path).convert();
     } catch (const std::bad_alloc&) {
-        return Status::failure(path + ": not enough memory to load it");
+        return Status::failure(ErrorCode::OutOfMemory, path + ": not enough memory to load it");
     }
 }
 

@@ -112,7 +112,7 @@ Result<std::unique_ptr<RayScene>> RayScene::build(const SceneGeometry& geometry,
     auto impl = std::make_unique<Impl>();
     impl->movable = motion == Motion::Movable;
     impl->device = rtcNewDevice(nullptr);
-    if (!impl->device) return Status::failure("Embree: could not create a device");
+    if (!impl->device) return Status::failure(ErrorCode::Internal, "Embree: could not create a device");
     rtcSetDeviceErrorFunction(impl->device, recordEmbreeError, impl.get());
     impl->packets = rtcGetDeviceProperty(impl->device, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED) != 0;
 
@@ -157,19 +157,19 @@ Result<std::unique_ptr<RayScene>> RayScene::build(const SceneGeometry& geometry,
         rtcReleaseGeometry(inst);
     }
     rtcCommitScene(impl->top);
-    if (!impl->error.empty()) return Status::failure("Embree: " + impl->error);
+    if (!impl->error.empty()) return Status::failure(ErrorCode::Internal, "Embree: " + impl->error);
     return std::unique_ptr<RayScene>(new RayScene(std::move(impl)));
 }
 
 Status RayScene::updateInstanceTransforms(const SceneGeometry& geometry, const std::vector<int>& changed) {
-    if (!impl_->movable) return Status::failure("Embree: the scene was built static; its instances cannot move");
+    if (!impl_->movable) return Status::failure(ErrorCode::Internal, "Embree: the scene was built static; its instances cannot move");
     const auto& instances = geometry.instances();
     for (int i : changed) {
         if (i < 0 || size_t(i) >= instances.size())
-            return Status::failure("Embree: instance " + std::to_string(i) + " to move is out of range");
+            return Status::failure(ErrorCode::Internal, "Embree: instance " + std::to_string(i) + " to move is out of range");
         RTCGeometry inst = rtcGetGeometry(impl_->top, unsigned(i));
         if (!inst || instances[i].mesh < 0 || size_t(instances[i].mesh) >= geometry.meshes().size())
-            return Status::failure("Embree: instance " + std::to_string(i) + " is not the one built");
+            return Status::failure(ErrorCode::Internal, "Embree: instance " + std::to_string(i) + " is not the one built");
         glm::mat4 toWorld = instances[i].toWorld;
         RTCScene placed = impl_->meshScenes[instances[i].mesh];
         RTCScene copy = nullptr;
@@ -186,7 +186,7 @@ Status RayScene::updateInstanceTransforms(const SceneGeometry& geometry, const s
         impl_->movedCopies[size_t(i)] = copy;
     }
     if (!changed.empty()) rtcCommitScene(impl_->top);
-    if (!impl_->error.empty()) return Status::failure("Embree: " + impl_->error);
+    if (!impl_->error.empty()) return Status::failure(ErrorCode::Internal, "Embree: " + impl_->error);
     return {};
 }
 

@@ -42,7 +42,7 @@ public:
     }
 
 private:
-    Status fail(const std::string& what) const { return Status::failure(scene_.source + ": " + what); }
+    Status fail(const std::string& what) const { return Status::failure(ErrorCode::InvalidScene, scene_.source + ": " + what); }
 
     Status checkImages() const {
         for (size_t i = 0; i < scene_.images.size(); ++i) {

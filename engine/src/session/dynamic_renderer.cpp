@@ -43,7 +43,7 @@ std::string describeContents(const Scene& scene) {
 
 Result<std::unique_ptr<DynamicRenderer>> DynamicRenderer::Impl::create(const VulkanContext& ctx, const Scene& scene,
                                                                         const DynamicSettings& settings) {
-    if (settings.pathsPerFrame < 1) return Status::failure("DynamicSettings::pathsPerFrame must be at least 1");
+    if (settings.pathsPerFrame < 1) return Status::failure(ErrorCode::InvalidSettings, "DynamicSettings::pathsPerFrame must be at least 1");
     if (Status s = validateScene(scene); !s) return s;
     if (Status s = validateAnimation(scene); !s) return s;
     auto impl = std::make_unique<Impl>();
@@ -125,7 +125,7 @@ Result<Image> DynamicRenderer::Impl::renderFrame(double time, FrameStats* stats)
     std::vector<double> sum(values, 0.0);
     for (size_t f = 0; f < frames.size(); ++f) {
         const std::vector<float>& src = frames[f].rgba;
-        if (src.size() != values) return Status::failure("frame images of different sizes");
+        if (src.size() != values) return Status::failure(ErrorCode::InvalidSettings, "frame images of different sizes");
         const double w = weights[f];
         for (size_t i = 0; i < values; ++i) sum[i] += w * double(src[i]);
     }
@@ -179,17 +179,17 @@ Result<std::string> framePath(const std::string& pattern, uint64_t frame) {
         while (j < pattern.size() && pattern[j] >= '0' && pattern[j] <= '9' && width < 100)
             width = width * 10 + (pattern[j++] - '0');
         if (j >= pattern.size() || pattern[j] != 'd' || width >= 100)
-            return Status::failure("output pattern '" + pattern +
+            return Status::failure(ErrorCode::InvalidSettings, "output pattern '" + pattern +
                                    "': only an integer conversion such as %04d (and %% for '%') is allowed");
         if (++conversions > 1)
-            return Status::failure("output pattern '" + pattern + "' has more than one %d conversion");
+            return Status::failure(ErrorCode::InvalidSettings, "output pattern '" + pattern + "' has more than one %d conversion");
         std::string digits = std::to_string(frame);
         if (int(digits.size()) < width) digits.insert(0, size_t(width) - digits.size(), zero ? '0' : ' ');
         out += digits;
         i = j;
     }
     if (conversions == 0)
-        return Status::failure("output pattern '" + pattern + "' has no frame number conversion (e.g. out_%04d.exr)");
+        return Status::failure(ErrorCode::InvalidSettings, "output pattern '" + pattern + "' has no frame number conversion (e.g. out_%04d.exr)");
     return out;
 }
 

@@ -25,7 +25,7 @@ namespace irad {
 
 Status addCompensation(Image& image, const Image& compensation) {
     if (image.width != compensation.width || image.height != compensation.height)
-        return Status::failure("compensation: the image is " + std::to_string(image.width) + "x" +
+        return Status::failure(ErrorCode::InvalidSettings, "compensation: the image is " + std::to_string(image.width) + "x" +
                                std::to_string(image.height) + ", the compensation " +
                                std::to_string(compensation.width) + "x" + std::to_string(compensation.height));
     for (size_t i = 0; i < image.rgba.size(); i += 4)
@@ -38,7 +38,7 @@ Result<Image> renderClampCompensation(const Scene& scene, const RenderSettings& 
                                       const std::function<void(double fraction)>& progress) {
     auto start = std::chrono::steady_clock::now();
     if (settings.width < 1 || settings.height < 1)
-        return Status::failure("compensation: the image size must be at least 1 x 1");
+        return Status::failure(ErrorCode::InvalidSettings, "compensation: the image size must be at least 1 x 1");
     if (Status c = checkClamp(settings.clamp); !c) return c;
     Image image(settings.width, settings.height);
     std::fill(image.rgba.begin(), image.rgba.end(), 0.0f);
@@ -48,16 +48,16 @@ Result<Image> renderClampCompensation(const Scene& scene, const RenderSettings& 
         if (progress) progress(1.0);
         return image;
     }
-    if (compensation.samplesPerPixel < 1) return Status::failure("CompensationSettings::samplesPerPixel must be at least 1");
+    if (compensation.samplesPerPixel < 1) return Status::failure(ErrorCode::InvalidSettings, "CompensationSettings::samplesPerPixel must be at least 1");
     if (Status s = validateScene(scene); !s) return s;
     SceneGeometry geometry(scene);
     auto camera = cameraFor(geometry, settings.camera);
     if (!camera) return camera.status();
     auto rays = RayScene::build(geometry);
-    if (!rays) return Status::failure(scene.source + ": " + rays.message());
+    if (!rays) return Status::failure(ErrorCode::InvalidSettings, scene.source + ": " + rays.message());
     LightSampler lights(geometry);
     if (lights.empty())
-        return Status::failure(scene.source + ": no light emits (every emitter has zero power or zero area)");
+        return Status::failure(ErrorCode::InvalidScene, scene.source + ": no light emits (every emitter has zero power or zero area)");
     // The renderer's VPLs for these settings (the walk is deterministic).
     std::vector<Vpl> vpls = placeVpls(geometry, **rays, lights, *camera, settings).walk.vpls;
     local.vplCount = vpls.size();

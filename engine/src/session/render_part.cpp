@@ -37,7 +37,7 @@ bool allFinite(const Image& image) {
 Result<Shard> parseShard(const std::string& text) {
     const std::string what = "--shard expects k/K with 0 <= k < K <= 1000000, got '" + text + "'";
     const size_t slash = text.find('/');
-    if (slash == std::string::npos || slash == 0 || slash + 1 >= text.size()) return Status::failure(what);
+    if (slash == std::string::npos || slash == 0 || slash + 1 >= text.size()) return Status::failure(ErrorCode::InvalidSettings, what);
     auto parse = [](const std::string& digits, uint64_t& out) {
         if (digits.empty() || digits.size() > 7) return false;
         for (char c : digits)
@@ -47,7 +47,7 @@ Result<Shard> parseShard(const std::string& text) {
     };
     uint64_t k = 0, n = 0;
     if (!parse(text.substr(0, slash), k) || !parse(text.substr(slash + 1), n) || n < 1 || n > 1000000 || k >= n)
-        return Status::failure(what);
+        return Status::failure(ErrorCode::InvalidSettings, what);
     return Shard{uint32_t(k), uint32_t(n)};
 }
 
@@ -73,7 +73,7 @@ std::string iradVersion() { return std::string(IRAD_VERSION) + "+" + IRAD_ENGINE
 Result<RenderPart> renderPartOn(const VulkanContext& ctx, const Scene& scene, const RenderSettings& settings,
                                 Shard shard, RenderStats* stats, const ProgressCallback& progress) {
     if (shard.count < 1 || shard.index >= shard.count)
-        return Status::failure("shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count) +
+        return Status::failure(ErrorCode::InvalidSettings, "shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count) +
                                " does not exist (0 <= k < K)");
     auto made = RenderSession::Impl::walkAndCreate(ctx, scene, settings, progress, &shard);
     if (!made) return made.status();
@@ -120,7 +120,7 @@ Result<RenderPart> renderPartOn(const VulkanContext& ctx, const Scene& scene, co
         }
         if (Status s = m.checkValidation(); !s) return s;
         if (!allFinite(part.accumulation) || (interleaved && !allFinite(part.emission)))
-            return Status::failure(scene.source + ": the part came out with non-finite values (a numerical fault in "
+            return Status::failure(ErrorCode::Numerical, scene.source + ": the part came out with non-finite values (a numerical fault in "
                                                   "the renderer; please report it)");
     }
     const std::string text = settingsText(settings);
@@ -142,12 +142,12 @@ Result<Image> resolvePartOn(const VulkanContext& ctx, const RenderPart& part) {
     const size_t values = size_t(part.width) * part.height * 4;
     if (part.width == 0 || part.height == 0 || part.accumulation.rgba.size() != values ||
         part.accumulation.width != part.width || part.accumulation.height != part.height)
-        return Status::failure("part: its accumulation does not match its size");
+        return Status::failure(ErrorCode::File, "part: its accumulation does not match its size");
     const bool interleaved = part.interleave > 1;
     if (interleaved && part.emission.rgba.size() != values)
-        return Status::failure("part: interleaved, but without its emission image");
+        return Status::failure(ErrorCode::File, "part: interleaved, but without its emission image");
     if (interleaved && part.gbuffer.size() != 4)
-        return Status::failure("part: interleaved, but without the G-buffer of the render's last pass; resolve the "
+        return Status::failure(ErrorCode::File, "part: interleaved, but without the G-buffer of the render's last pass; resolve the "
                                "sum of all of a render's parts");
     const VkImageUsageFlags storage = VK_IMAGE_USAGE_STORAGE_BIT;
     const VkImageUsageFlags sampled = VK_IMAGE_USAGE_SAMPLED_BIT;
@@ -179,22 +179,22 @@ Result<Image> resolvePartOn(const VulkanContext& ctx, const RenderPart& part) {
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     Status s;
     if (VkResult r = vkBeginCommandBuffer(cmd, &begin); r != VK_SUCCESS)
-        s = Status::failure(std::string("Vulkan: vkBeginCommandBuffer failed: ") + vkResultName(r));
+        s = Status::failure(ErrorCode::Vulkan, std::string("Vulkan: vkBeginCommandBuffer failed: ") + vkResultName(r));
     if (s) {
         // A complete render's resolve: scale passes / passes done = 1.
         (*resolve)->record(cmd, 1.0f, glm::vec3(part.cameraPosition[0], part.cameraPosition[1], part.cameraPosition[2]),
                            part.pixelAngle);
         if (VkResult r = vkEndCommandBuffer(cmd); r != VK_SUCCESS)
-            s = Status::failure(std::string("Vulkan: vkEndCommandBuffer failed: ") + vkResultName(r));
+            s = Status::failure(ErrorCode::Vulkan, std::string("Vulkan: vkEndCommandBuffer failed: ") + vkResultName(r));
     }
     if (s) s = ctx.submitAndWait(cmd);
     vkFreeCommandBuffers(ctx.device(), ctx.commandPool(), 1, &cmd);
     if (!s) return s;
     if (ctx.validationErrors() > 0)
-        return Status::failure("Vulkan validation reported " + std::to_string(ctx.validationErrors()) +
+        return Status::failure(ErrorCode::Vulkan, "Vulkan validation reported " + std::to_string(ctx.validationErrors()) +
                                " error(s); first: " + ctx.firstValidationError());
     if (uint32_t bad = (*resolve)->nonFiniteCount())
-        return Status::failure("merge: " + std::to_string(bad) + " pixels of the sum came out non-finite");
+        return Status::failure(ErrorCode::Numerical, "merge: " + std::to_string(bad) + " pixels of the sum came out non-finite");
     return (*resolve)->image();
 }
 

@@ -52,20 +52,20 @@ std::string format(double v, int precision = 4) {
 Status checkSettings(const RenderSettings& s, const VulkanContext& ctx) {
     uint32_t maxDim = ctx.properties().limits.maxImageDimension2D;
     if (s.width < 1 || s.width > maxDim)
-        return Status::failure("RenderSettings::width " + std::to_string(s.width) + " is outside 1.." +
+        return Status::failure(ErrorCode::InvalidSettings, "RenderSettings::width " + std::to_string(s.width) + " is outside 1.." +
                                std::to_string(maxDim));
     if (s.height < 1 || s.height > maxDim)
-        return Status::failure("RenderSettings::height " + std::to_string(s.height) + " is outside 1.." +
+        return Status::failure(ErrorCode::InvalidSettings, "RenderSettings::height " + std::to_string(s.height) + " is outside 1.." +
                                std::to_string(maxDim));
-    if (s.paths < 1) return Status::failure("RenderSettings::paths must be at least 1");
+    if (s.paths < 1) return Status::failure(ErrorCode::InvalidSettings, "RenderSettings::paths must be at least 1");
     uint32_t maxCube = ctx.properties().limits.maxImageDimensionCube;
     if (s.shadowResolution < 4 || s.shadowResolution > maxCube)
-        return Status::failure("RenderSettings::shadowResolution " + std::to_string(s.shadowResolution) +
+        return Status::failure(ErrorCode::InvalidSettings, "RenderSettings::shadowResolution " + std::to_string(s.shadowResolution) +
                                " is outside 4.." + std::to_string(maxCube));
     if (Status c = checkClamp(s.clamp); !c) return c;
-    if (s.vplsPerBatch < 1) return Status::failure("RenderSettings::vplsPerBatch must be at least 1");
+    if (s.vplsPerBatch < 1) return Status::failure(ErrorCode::InvalidSettings, "RenderSettings::vplsPerBatch must be at least 1");
     if (s.interleave < 1 || s.interleave > 4)
-        return Status::failure("RenderSettings::interleave " + std::to_string(s.interleave) + " is outside 1..4");
+        return Status::failure(ErrorCode::InvalidSettings, "RenderSettings::interleave " + std::to_string(s.interleave) + " is outside 1..4");
     return {};
 }
 
@@ -238,13 +238,13 @@ Result<std::unique_ptr<RenderSession::Impl>> RenderSession::Impl::walkAndCreate(
     Impl& m = *impl;
     LightSampler lights(*m.geometry);
     if (lights.empty())
-        return Status::failure(scene.source + ": no light emits (every emitter has zero power or zero area)");
+        return Status::failure(ErrorCode::InvalidScene, scene.source + ": no light emits (every emitter has zero power or zero area)");
 
     // The walk.
     if (progress) progress("walk", 0.0);
     auto walkStart = Clock::now();
     auto rays = RayScene::build(*m.geometry);
-    if (!rays) return Status::failure(scene.source + ": " + rays.message());
+    if (!rays) return Status::failure(ErrorCode::InvalidSettings, scene.source + ": " + rays.message());
     PlacementResult placed = placeVpls(*m.geometry, **rays, lights, m.camera, settings);
     WalkResult walk = std::move(placed.walk);
     m.stats.walkSeconds = secondsSince(walkStart);
@@ -289,7 +289,7 @@ uint32_t RenderSession::Impl::passCountFor(const VulkanContext& ctx, const Rende
 Status RenderSession::Impl::createPasses(const std::vector<Vpl>& allVpls, const Shard* shardOfRender) {
     if (shardOfRender) {
         if (shardOfRender->count < 1 || shardOfRender->index >= shardOfRender->count)
-            return Status::failure("shard " + std::to_string(shardOfRender->index) + "/" +
+            return Status::failure(ErrorCode::InvalidSettings, "shard " + std::to_string(shardOfRender->index) + "/" +
                                    std::to_string(shardOfRender->count) + " does not exist");
         shard = *shardOfRender;
         vplSetHash = hashVpls(allVpls);
@@ -543,13 +543,13 @@ uint32_t RenderSession::Impl::recordPasses(VkCommandBuffer hostCmd, uint32_t cou
 
 Status RenderSession::Impl::checkValidation() const {
     if (ctx->validationErrors() > 0)
-        return Status::failure("Vulkan validation reported " + std::to_string(ctx->validationErrors()) +
+        return Status::failure(ErrorCode::Vulkan, "Vulkan validation reported " + std::to_string(ctx->validationErrors()) +
                                " error(s); first: " + ctx->firstValidationError());
     return {};
 }
 
 Result<Image> RenderSession::Impl::readback() {
-    if (done == 0) return Status::failure("nothing rendered yet: call renderPasses first");
+    if (done == 0) return Status::failure(ErrorCode::InvalidSettings, "nothing rendered yet: call renderPasses first");
     auto start = Clock::now();
     VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
@@ -564,7 +564,7 @@ Result<Image> RenderSession::Impl::readback() {
     stats.totalSeconds += secondsSince(start);
     if (Status s = checkValidation(); !s) return s;
     if (uint32_t bad = resolve->nonFiniteCount())
-        return Status::failure(scene.source + ": " + std::to_string(bad) +
+        return Status::failure(ErrorCode::InvalidSettings, scene.source + ": " + std::to_string(bad) +
                                " pixels came out non-finite (a numerical fault in the renderer; please report it)");
     if (const EnvironmentLight* env = geometry->environment()) {
         std::vector<glm::vec2> jitters;

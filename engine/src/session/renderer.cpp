@@ -49,7 +49,7 @@ Result<std::unique_ptr<RenderSession>> Renderer::beginSession(const Scene& scene
     try {
         return RenderSession::Impl::begin(*impl_->ctx, scene, settings, progress);
     } catch (const std::bad_alloc&) {
-        return Status::failure(scene.source + ": not enough memory for " + std::to_string(settings.paths) +
+        return Status::failure(ErrorCode::OutOfMemory, scene.source + ": not enough memory for " + std::to_string(settings.paths) +
                                " paths (lower RenderSettings::paths or RenderSettings::maxVpls)");
     }
 }
@@ -59,7 +59,7 @@ Result<RenderPart> Renderer::renderPart(const Scene& scene, const RenderSettings
     try {
         return renderPartOn(*impl_->ctx, scene, settings, shard, stats, progress);
     } catch (const std::bad_alloc&) {
-        return Status::failure(scene.source + ": not enough memory for " + std::to_string(settings.paths) +
+        return Status::failure(ErrorCode::OutOfMemory, scene.source + ": not enough memory for " + std::to_string(settings.paths) +
                                " paths (lower --paths or --max-vpls)");
     }
 }

@@ -50,7 +50,7 @@ Result<std::unique_ptr<VulkanContext>> VulkanContext::create(const DeviceOptions
 
 Result<std::unique_ptr<VulkanContext>> VulkanContext::createOnHost(const HostDevice& host) {
     if (!host.instance || !host.physicalDevice || !host.device || !host.queue)
-        return Status::failure("host device: instance, physical device, device and queue must all be given");
+        return Status::failure(ErrorCode::InvalidSettings, "host device: instance, physical device, device and queue must all be given");
     if (Status s = loadGlobalVulkanFunctions(host.getInstanceProcAddr); !s) return s;
     if (Status s = loadInstanceVulkanFunctions(host.instance); !s) return s;
     std::unique_ptr<VulkanContext> ctx(new VulkanContext());
@@ -61,14 +61,14 @@ Result<std::unique_ptr<VulkanContext>> VulkanContext::createOnHost(const HostDev
     ctx->queue_ = host.queue;
     ctx->queueFamily_ = host.queueFamily;
     std::string missing = missingRequirement(host.physicalDevice);
-    if (!missing.empty()) return Status::failure("host device: the physical device lacks " + missing);
+    if (!missing.empty()) return Status::failure(ErrorCode::UnsupportedDevice, "host device: the physical device lacks " + missing);
     uint32_t count = 0;
     vkGetPhysicalDeviceQueueFamilyProperties(host.physicalDevice, &count, nullptr);
     std::vector<VkQueueFamilyProperties> families(count);
     vkGetPhysicalDeviceQueueFamilyProperties(host.physicalDevice, &count, families.data());
     VkQueueFlags need = VK_QUEUE_GRAPHICS_BIT | VK_QUEUE_COMPUTE_BIT;
     if (host.queueFamily >= count || (families[host.queueFamily].queueFlags & need) != need)
-        return Status::failure("host device: queue family " + std::to_string(host.queueFamily) +
+        return Status::failure(ErrorCode::UnsupportedDevice, "host device: queue family " + std::to_string(host.queueFamily) +
                                " does not support both graphics and compute");
     vkGetPhysicalDeviceProperties(host.physicalDevice, &ctx->properties_);
     vkGetPhysicalDeviceMemoryProperties(host.physicalDevice, &ctx->memory_);
@@ -123,7 +123,7 @@ std::string VulkanContext::firstValidationError() const {
 Status VulkanContext::createInstance(bool validation) {
     const char* layer = "VK_LAYER_KHRONOS_validation";
     if (validation && !layerAvailable(layer))
-        return Status::failure("validation requested but VK_LAYER_KHRONOS_validation is not installed "
+        return Status::failure(ErrorCode::UnsupportedDevice, "validation requested but VK_LAYER_KHRONOS_validation is not installed "
                                "(Debian: apt-get install vulkan-validationlayers)");
     VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
     app.pApplicationName = "irad";
@@ -157,11 +157,11 @@ Status VulkanContext::createInstance(bool validation) {
     }
     VkResult r = vkCreateInstance(&info, nullptr, &instance_);
     if (r == VK_ERROR_INCOMPATIBLE_DRIVER)
-        return Status::failure("no Vulkan 1.2 driver found (Debian: apt-get install mesa-vulkan-drivers)");
+        return Status::failure(ErrorCode::UnsupportedDevice, "no Vulkan 1.2 driver found (Debian: apt-get install mesa-vulkan-drivers)");
     IRAD_VK_TRY(r);
     if (Status s = loadInstanceVulkanFunctions(instance_); !s) return s;
     if (validation) {
-        if (!vkCreateDebugUtilsMessengerEXT) return Status::failure("Vulkan: VK_EXT_debug_utils is missing");
+        if (!vkCreateDebugUtilsMessengerEXT) return Status::failure(ErrorCode::Vulkan, "Vulkan: VK_EXT_debug_utils is missing");
         IRAD_VK_TRY(vkCreateDebugUtilsMessengerEXT(instance_, &messenger, nullptr, &messenger_));
     }
     return {};
@@ -170,7 +170,7 @@ Status VulkanContext::createInstance(bool validation) {
 Status VulkanContext::pickDevice(const std::string& preferred) {
     uint32_t count = 0;
     IRAD_VK_TRY(vkEnumeratePhysicalDevices(instance_, &count, nullptr));
-    if (count == 0) return Status::failure("no Vulkan device found (Debian: apt-get install mesa-vulkan-drivers)");
+    if (count == 0) return Status::failure(ErrorCode::UnsupportedDevice, "no Vulkan device found (Debian: apt-get install mesa-vulkan-drivers)");
     std::vector<VkPhysicalDevice> devices(count);
     IRAD_VK_TRY(vkEnumeratePhysicalDevices(instance_, &count, devices.data()));
     std::string reasons;
@@ -189,8 +189,8 @@ Status VulkanContext::pickDevice(const std::string& preferred) {
         vkGetPhysicalDeviceMemoryProperties(d, &memory_);
         return {};
     }
-    if (!preferred.empty() && reasons.empty()) return Status::failure("no Vulkan device matches '" + preferred + "'");
-    return Status::failure("no usable Vulkan device: " + reasons);
+    if (!preferred.empty() && reasons.empty()) return Status::failure(ErrorCode::UnsupportedDevice, "no Vulkan device matches '" + preferred + "'");
+    return Status::failure(ErrorCode::UnsupportedDevice, "no usable Vulkan device: " + reasons);
 }
 
 Status VulkanContext::createDevice() {
@@ -207,7 +207,7 @@ Status VulkanContext::createDevice() {
             break;
         }
     }
-    if (!found) return Status::failure(deviceName_ + " has no graphics and compute queue");
+    if (!found) return Status::failure(ErrorCode::UnsupportedDevice, deviceName_ + " has no graphics and compute queue");
     float priority = 1.0f;
     VkDeviceQueueCreateInfo queue{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
     queue.queueFamilyIndex = queueFamily_;

@@ -21,7 +21,7 @@ namespace irad {
     do {                                                                                   \
         VkResult irad_vk_result_ = (call);                                                 \
         if (irad_vk_result_ != VK_SUCCESS)                                                 \
-            return Status::failure(std::string("Vulkan: ") + #call + " failed: " +       \
+            return Status::failure(ErrorCode::Vulkan, std::string("Vulkan: ") + #call + " failed: " +       \
                                    ::irad::vkResultName(irad_vk_result_));                 \
     } while (0)
 

@@ -16,11 +16,11 @@ PFN_vkGetInstanceProcAddr vkGetInstanceProcAddr = nullptr;
 PFN_vkGetInstanceProcAddr systemInstanceProcAddr() { return &::vkGetInstanceProcAddr; }
 
 Status loadGlobalVulkanFunctions(PFN_vkGetInstanceProcAddr getProcAddr) {
-    if (!getProcAddr) return Status::failure("Vulkan: no vkGetInstanceProcAddr");
+    if (!getProcAddr) return Status::failure(ErrorCode::Vulkan, "Vulkan: no vkGetInstanceProcAddr");
     vkGetInstanceProcAddr = getProcAddr;
 #define IRAD_VK_LOAD_GLOBAL(name)                                                              \
     name = reinterpret_cast<PFN_##name>(getProcAddr(VK_NULL_HANDLE, #name));                   \
-    if (!name) return Status::failure("Vulkan: the loader has no " #name);
+    if (!name) return Status::failure(ErrorCode::Vulkan, "Vulkan: the loader has no " #name);
     IRAD_VK_GLOBAL_FUNCTIONS(IRAD_VK_LOAD_GLOBAL)
 #undef IRAD_VK_LOAD_GLOBAL
     return {};
@@ -33,7 +33,7 @@ Status loadInstanceVulkanFunctions(VkInstance instance) {
     if (!name && std::string(#name).find("DebugUtils") == std::string::npos) missing += " " #name;
     IRAD_VK_INSTANCE_FUNCTIONS(IRAD_VK_LOAD_INSTANCE)
 #undef IRAD_VK_LOAD_INSTANCE
-    if (!missing.empty()) return Status::failure("Vulkan: the instance lacks" + missing);
+    if (!missing.empty()) return Status::failure(ErrorCode::Vulkan, "Vulkan: the instance lacks" + missing);
     return {};
 }
 

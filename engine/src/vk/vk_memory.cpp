@@ -6,14 +6,14 @@ namespace irad {
 
 static Result<VkDeviceMemory> allocate(const VulkanContext& ctx, VkMemoryRequirements req, VkMemoryPropertyFlags flags) {
     uint32_t type = ctx.memoryType(req.memoryTypeBits, flags);
-    if (type == UINT32_MAX) return Status::failure("Vulkan: no memory type fits the request");
+    if (type == UINT32_MAX) return Status::failure(ErrorCode::UnsupportedDevice, "Vulkan: no memory type fits the request");
     VkMemoryAllocateInfo info{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
     info.allocationSize = req.size;
     info.memoryTypeIndex = type;
     VkDeviceMemory memory = VK_NULL_HANDLE;
     VkResult r = vkAllocateMemory(ctx.device(), &info, nullptr, &memory);
     if (r != VK_SUCCESS)
-        return Status::failure("Vulkan: could not allocate " + std::to_string(req.size >> 20) + " MiB (" +
+        return Status::failure(ErrorCode::OutOfMemory, "Vulkan: could not allocate " + std::to_string(req.size >> 20) + " MiB (" +
                                vkResultName(r) + ")");
     return memory;
 }
@@ -105,7 +105,7 @@ Result<VkImageView> GpuImage::addView(VkImageViewType type) {
         slot = *view;
         return slot;
     }
-    return Status::failure("GpuImage: too many views");
+    return Status::failure(ErrorCode::Internal, "GpuImage: too many views");
 }
 
 GpuImage& GpuImage::operator=(GpuImage&& other) noexcept {

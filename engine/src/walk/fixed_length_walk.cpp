@@ -121,9 +121,9 @@ WalkResult fixedLengthWalk(const SceneGeometry& geometry, const RayScene& rays, 
 }
 
 Result<std::unique_ptr<DynamicWalk>> DynamicWalk::create(const Scene& scene, const DynamicWalkSettings& settings) {
-    if (settings.pathsPerFrame < 1) return Status::failure("paths per frame must be at least 1");
+    if (settings.pathsPerFrame < 1) return Status::failure(ErrorCode::InvalidSettings, "paths per frame must be at least 1");
     if (settings.sampler == SamplerKind::Hammersley)
-        return Status::failure("the hammersley sampler is a point set, whose windows are not uniform; dynamic "
+        return Status::failure(ErrorCode::InvalidSettings, "the hammersley sampler is a point set, whose windows are not uniform; dynamic "
                                "rendering needs a sequence (halton, scrambled or random)");
     if (Status s = validateScene(scene); !s) return s;
     std::unique_ptr<DynamicWalk> walk(new DynamicWalk());
@@ -131,9 +131,9 @@ Result<std::unique_ptr<DynamicWalk>> DynamicWalk::create(const Scene& scene, con
     walk->scene_ = std::make_unique<Scene>(scene);
     walk->geometry_ = std::make_unique<SceneGeometry>(*walk->scene_);
     if (LightSampler(*walk->geometry_).empty())
-        return Status::failure(scene.source + ": no light emits (every emitter has zero power or zero area)");
+        return Status::failure(ErrorCode::InvalidScene, scene.source + ": no light emits (every emitter has zero power or zero area)");
     auto rays = RayScene::build(*walk->geometry_, RayScene::Motion::Movable);
-    if (!rays) return Status::failure(scene.source + ": " + rays.message());
+    if (!rays) return Status::failure(ErrorCode::InvalidScene, scene.source + ": " + rays.message());
     walk->rays_ = std::move(*rays);
     walk->meanAlbedo_ = std::min(walk->geometry_->meanAlbedo(), kMaxMeanAlbedo);
     const uint64_t m = settings.pathsPerFrame;
@@ -157,11 +157,11 @@ Status DynamicWalk::moveTo(Scene scene) {
     const Scene& old = *scene_;
     if (scene.meshes.size() != old.meshes.size() || scene.instances.size() != old.instances.size() ||
         scene.materials.size() != old.materials.size() || scene.images.size() != old.images.size())
-        return Status::failure(scene.source + ": the scene changed more than its transforms and lights (meshes, "
+        return Status::failure(ErrorCode::InvalidScene, scene.source + ": the scene changed more than its transforms and lights (meshes, "
                                "instances or materials were added or removed)");
     for (size_t i = 0; i < scene.instances.size(); ++i) {
         if (scene.instances[i].mesh != old.instances[i].mesh)
-            return Status::failure(scene.source + ": instance " + std::to_string(i) + " changed its mesh");
+            return Status::failure(ErrorCode::InvalidScene, scene.source + ": instance " + std::to_string(i) + " changed its mesh");
         if (!sameTransform(scene.instances[i].transform, old.instances[i].transform)) moved_.push_back(int(i));
     }
     if (Status s = validateScene(scene); !s) return s;
@@ -180,7 +180,7 @@ Status DynamicWalk::advance(Scene scene, double time) {
     if (Status s = moveTo(std::move(scene)); !s) return s;
     LightSampler lights(*geometry_);
     if (lights.empty())
-        return Status::failure(scene_->source + ": at t = " + std::to_string(time) + " no light emits");
+        return Status::failure(ErrorCode::InvalidScene, scene_->source + ": at t = " + std::to_string(time) + " no light emits");
     FixedWalkSettings ws;
     ws.firstPath = next_ * settings_.pathsPerFrame;
     ws.paths = settings_.pathsPerFrame;

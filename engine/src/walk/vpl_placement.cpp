@@ -683,7 +683,7 @@ const char* placementName(VplPlacement placement) {
 Result<VplPlacement> parsePlacement(const std::string& name) {
     for (size_t k = 0; k < kPlacementNames.size(); ++k)
         if (name == kPlacementNames[k]) return VplPlacement(k);
-    return Status::failure("unknown VPL placement '" + name + "' (expected light, view, prune or auto)");
+    return Status::failure(ErrorCode::InvalidSettings, "unknown VPL placement '" + name + "' (expected light, view, prune or auto)");
 }
 
 std::vector<double> inclusionProbabilities(const std::vector<double>& importance, double target, double defensive) {
