@@ -34,6 +34,12 @@ Result<ErrorMetrics> compareImages(const Image& image, const Image& reference);
 // a difference that has nothing to do with visibility.
 Result<ErrorMetrics> compareVisibility(const Image& image, const Image& oracle);
 
+// The relRMSE_lit an estimate has when `standardError` is its per-pixel, per-channel RMS error
+// and `mean` stands in for the reference: the lit set and the denominator are compareImages'
+// taken from `mean`, and each pixel's squared error is standardError^2 (irad/estimate.h).
+// Fails as compareImages does.
+Result<double> relRmseLitOfStandardError(const Image& mean, const Image& standardError);
+
 // False-colour map of e = mean over RGB of |x - r| / (r + 0.1 rbar) per pixel, A = 1, for
 // writePng: black (e = 0) -> blue -> green -> yellow -> white (e >= 1, and NaN), brightness
 // rising with e. Empty when the images cannot be compared (sizes differ, no reference energy).

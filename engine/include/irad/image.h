@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,12 @@ struct Image {
 // failed write never leaves a partial file behind. A `path` that is a symbolic link is written
 // through: the file it names is replaced and the link kept (writePng does the same).
 Status writeExr(const Image& image, const std::string& path);
+// Named numbers kept in an EXR header beside the pixels, as double attributes (irad render
+// stores its error estimate there: "irad.estimate.relRMSE_lit", "irad.estimate.replicates").
+using ExrNumbers = std::map<std::string, double>;
+Status writeExr(const Image& image, const std::string& path, const ExrNumbers& numbers);
+// Every double attribute of the file's header.
+Result<ExrNumbers> readExrNumbers(const std::string& path);
 // Any scanline or tiled file with R, G and B channels of any pixel type; A is 1 when absent.
 // The image covers the file's data window.
 Result<Image> readExr(const std::string& path);

@@ -99,6 +99,15 @@ struct ErrorSums {
             reference[c] += r[c];
         }
     }
+    // A pixel whose deviation from r is known rather than an image x: d = deviation.
+    void addDeviation(const float* deviation, const float* r) {
+        ++pixels;
+        for (int c = 0; c < kColourChannels; ++c) {
+            squaredError += double(deviation[c]) * deviation[c];
+            image[c] += r[c];
+            reference[c] += r[c];
+        }
+    }
     double referenceMean() const {
         return (reference[0] + reference[1] + reference[2]) / double(pixels * kColourChannels);
     }
@@ -188,6 +197,17 @@ Result<ErrorMetrics> compareImages(const Image& image, const Image& reference) {
 
 Result<ErrorMetrics> compareVisibility(const Image& image, const Image& oracle) {
     return compareOver(image, oracle, true);
+}
+
+Result<double> relRmseLitOfStandardError(const Image& mean, const Image& standardError) {
+    if (Status s = checkComparable(standardError, mean); !s) return s;
+    if (!(meanColour(mean) > 0)) return Status::failure("the mean image has no energy");
+    const std::vector<uint8_t> inLitSet = litMask(mean, litThreshold(mean), false);
+    ErrorSums lit;
+    for (uint32_t y = 0; y < mean.height; ++y)
+        for (uint32_t x = 0; x < mean.width; ++x)
+            if (inLitSet[size_t(y) * mean.width + x]) lit.addDeviation(standardError.pixel(x, y), mean.pixel(x, y));
+    return ratioOrLimit(lit.rmse(), lit.referenceMean(), 0.0);
 }
 
 namespace {

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfDoubleAttribute.h>
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
@@ -49,10 +50,11 @@ Imf::FrameBuffer rgbaFrameBuffer(float* base, const Imath::Box2i& dataWindow, ui
 
 // Encodes the whole image into an already opened stream; `path` names it in OpenEXR's
 // messages. Throws what OpenEXR throws.
-void encodeExr(const Image& image, std::ofstream& stream, const std::string& path) {
+void encodeExr(const Image& image, std::ofstream& stream, const std::string& path, const ExrNumbers& numbers) {
     Imf::Header header(int(image.width), int(image.height));
     header.compression() = Imf::ZIP_COMPRESSION;  // lossless: the float bits survive
     for (const char* name : kChannelNames) header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+    for (const auto& [name, value] : numbers) header.insert(name, Imf::DoubleAttribute(value));
 
     Imf::StdOFStream exrStream(stream, path.c_str());
     Imf::OutputFile file(exrStream, header);
@@ -87,7 +89,9 @@ std::string missingColourChannels(const Imf::ChannelList& channels) {
 
 }  // namespace
 
-Status writeExr(const Image& image, const std::string& path) {
+Status writeExr(const Image& image, const std::string& path) { return writeExr(image, path, ExrNumbers{}); }
+
+Status writeExr(const Image& image, const std::string& path, const ExrNumbers& numbers) {
     if (!isWellFormed(image))
         return fileFailure(path, "image is empty or its pixel storage does not match its size");
 
@@ -98,7 +102,7 @@ Status writeExr(const Image& image, const std::string& path) {
         return fileFailure(path, std::string("cannot create file: ") + std::strerror(errno));
 
     try {
-        encodeExr(image, stream, path);
+        encodeExr(image, stream, path, numbers);
     } catch (const std::exception& e) {
         stream.close();
         return discardTemporary(temporary, path, e.what());
@@ -145,6 +149,21 @@ Result<Image> readExr(const std::string& path) {
         file.readPixels(dataWindow.min.y, dataWindow.max.y);
         return image;
     } catch (const std::exception& e) {  // Iex::BaseExc, and std::bad_alloc for huge files
+        return fileFailure(path, e.what());
+    }
+}
+
+Result<ExrNumbers> readExrNumbers(const std::string& path) {
+    std::ifstream stream(path, std::ios::binary);
+    if (!stream) return fileFailure(path, errno == ENOENT ? "no such file" : std::string("cannot open file: ") + std::strerror(errno));
+    try {
+        Imf::StdIFStream exrStream(stream, path.c_str());
+        Imf::InputFile file(exrStream);
+        ExrNumbers numbers;
+        for (auto it = file.header().begin(); it != file.header().end(); ++it)
+            if (const auto* d = dynamic_cast<const Imf::DoubleAttribute*>(&it.attribute())) numbers[it.name()] = d->value();
+        return numbers;
+    } catch (const std::exception& e) {
         return fileFailure(path, e.what());
     }
 }
