@@ -110,6 +110,7 @@ struct DynamicSettings;  // irad/dynamic.h
 struct Shard;  // irad/shard.h
 struct RenderPart;
 class DynamicRenderer;
+class ReplicatedRender;
 
 // Standalone, owns a Vulkan instance and device (and everything created on them) for its
 // lifetime; on a host device, owns only what it creates on it (see irad/host_device.h). Not
@@ -140,6 +141,11 @@ public:
     // Walks the scene and prepares its passes without rendering any (irad/session.h).
     Result<std::unique_ptr<class RenderSession>> beginSession(const Scene& scene, const RenderSettings& settings,
                                                               const ProgressCallback& progress = {});
+
+    // Begins a render made of independently scrambled replicates of `settings` (one RenderSession
+    // each), whose spread estimates the error of their mean (irad/replicated_render.h). Renders
+    // nothing yet; must be destroyed before the Renderer.
+    Result<std::unique_ptr<ReplicatedRender>> beginReplicated(const Scene& scene, const RenderSettings& settings);
 
     // Begins rendering an animated (or static) scene frame by frame with Keller's fixed-length
     // walk and temporal superposition (irad/dynamic.h). Must be destroyed before the Renderer.

@@ -210,7 +210,8 @@ Result<std::unique_ptr<RenderSession::Impl>> RenderSession::Impl::walkAndCreate(
                                                                                 const Scene& scene,
                                                                                 const RenderSettings& settings,
                                                                                 const ProgressCallback& progress,
-                                                                                const Shard* shard) {
+                                                                                const Shard* shard,
+                                                                                uint64_t jitterOffset) {
     auto start = Clock::now();
     auto prepared = prepare(ctx, scene, settings);
     if (!prepared) return prepared.status();
@@ -235,6 +236,7 @@ Result<std::unique_ptr<RenderSession::Impl>> RenderSession::Impl::walkAndCreate(
     describeWalk(*m.geometry, lights, walk, settings, m.stats.log);
     for (std::string& line : placed.log) m.stats.log.lines.push_back(std::move(line));
     m.stats.log.lines.push_back("camera: " + m.camera.description);
+    m.jitterOffset = jitterOffset;
     if (Status s = m.createPasses(walk.vpls, shard); !s) return s;
     if (shard) m.stats.vplCount = m.vplCount;
     m.stats.totalSeconds = secondsSince(start);
@@ -444,7 +446,7 @@ void RenderSession::Impl::writeCameras() {
 glm::vec2 RenderSession::Impl::jitterOfStep(uint32_t step) const {
     // Halton (2, 3) points: the passes sample the pixel area evenly, so edges converge to the
     // box-filtered pixel average (SPEC §1); pass 0 sits at the pixel centre.
-    const uint64_t k = uint64_t(step % kMaxJitters) + 1 + jitterOffset;  // jitterOffset: 0 but for beginWithVpls
+    const uint64_t k = uint64_t(step % kMaxJitters) + 1 + jitterOffset;  // jitterOffset: 0 but for beginWithVpls and replicates
     return glm::vec2(float(RadicalInverse(0, k)) - 0.5f, float(RadicalInverse(1, k)) - 0.5f);
 }
 

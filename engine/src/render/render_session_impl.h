@@ -24,10 +24,11 @@ struct RenderSession::Impl {
     static Result<std::unique_ptr<RenderSession>> begin(const VulkanContext& ctx, const Scene& scene,
                                                         const RenderSettings& settings, const ProgressCallback& progress);
     // begin()'s walk and passes. With a shard, only that shard's passes (irad/shard.h) are made,
-    // and the walk's VPLs are hashed (vplSetHash) for the part's identity.
+    // and the walk's VPLs are hashed (vplSetHash) for the part's identity. Pass p samples the
+    // pixel at Halton point p + 1 + jitterOffset (see beginWithVpls).
     static Result<std::unique_ptr<Impl>> walkAndCreate(const VulkanContext& ctx, const Scene& scene,
                                                        const RenderSettings& settings, const ProgressCallback& progress,
-                                                       const Shard* shard);
+                                                       const Shard* shard, uint64_t jitterOffset = 0);
     // Begins a session on VPLs the caller made instead of a walk (the dynamic renderer's
     // frames, irad/dynamic.h): the scene is drawn and shaded with exactly these VPLs. With
     // `gpuScene` given, the session draws that scene instead of uploading its own (it must

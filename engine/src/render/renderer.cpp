@@ -6,11 +6,13 @@
 
 #include "irad/dynamic.h"
 #include "irad/host_device.h"
+#include "irad/replicated_render.h"
 #include "irad/session.h"
 #include "irad/shard.h"
 #include "render/dynamic_renderer_impl.h"
 #include "render/render_part.h"
 #include "render/render_session_impl.h"
+#include "render/replicated_render_on.h"
 #include "render/vk_context.h"
 
 namespace irad {
@@ -65,6 +67,10 @@ Result<RenderPart> Renderer::renderPart(const Scene& scene, const RenderSettings
 }
 
 Result<Image> Renderer::resolvePart(const RenderPart& part) { return resolvePartOn(*impl_->ctx, part); }
+
+Result<std::unique_ptr<ReplicatedRender>> Renderer::beginReplicated(const Scene& scene, const RenderSettings& settings) {
+    return beginReplicatedOn(*impl_->ctx, scene, settings);
+}
 
 Result<std::unique_ptr<DynamicRenderer>> Renderer::beginDynamic(const Scene& scene, const DynamicSettings& settings) {
     return DynamicRenderer::Impl::create(*impl_->ctx, scene, settings);

@@ -1,0 +1,51 @@
+// A render made of independent replicates, each with its own error-free bookkeeping of what
+// the others did not see: replicate k is a whole render (Keller's quasi-random walk of
+// RenderSettings::paths paths and all its passes, through a RenderSession) whose points are
+// scrambled with the k-th seed, so the replicates are independent, unbiased estimates of the
+// same image (irad/estimate.h). Their mean is the image; their spread is its error estimate.
+// A host adds replicates until the estimate or its time budget says stop (irad render does).
+//
+// Halton and Hammersley settings take scrambled Halton points for the replicates (the
+// deterministic sets cannot be randomised by a seed); random stays random, with the k-th seed.
+// Replicate k's passes take the sub-pixel jitters that follow the previous replicates' ones,
+// so that the mean keeps converging at edges as replicates are added.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "irad/estimate.h"
+#include "irad/renderer.h"
+
+namespace irad {
+
+class ReplicatedRender {
+public:
+    ~ReplicatedRender();
+    ReplicatedRender(const ReplicatedRender&) = delete;
+    ReplicatedRender& operator=(const ReplicatedRender&) = delete;
+
+    // Renders one more replicate, whole, and adds it to the statistics.
+    Status addReplicate(const ProgressCallback& progress = {});
+
+    uint32_t replicates() const;
+    const ReplicateStatistics& statistics() const;
+    // The mean of the replicates so far (an error before the first).
+    Result<Image> image() const;
+    // estimateRelRmseLit of the replicates so far (an error before the second).
+    Result<double> estimate() const;
+    // Wall time of the last replicate, walk to readback.
+    double lastReplicateSeconds() const;
+    // Times and VPL and path counts summed over the replicates; the log is the first replicate's.
+    const RenderStats& stats() const;
+    // The settings replicate k renders with: the sampler made randomisable and the k-th seed.
+    static RenderSettings replicateSettings(const RenderSettings& settings, uint32_t k);
+
+    struct Impl;
+    explicit ReplicatedRender(std::unique_ptr<Impl> impl);
+
+private:
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace irad

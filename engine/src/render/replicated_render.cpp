@@ -1,0 +1,91 @@
+// Independently scrambled replicates of a render, one RenderSession each (irad/replicated_render.h).
+#include "irad/replicated_render.h"
+
+#include <chrono>
+#include <new>
+
+#include "irad/session.h"
+#include "render/render_session_impl.h"
+#include "render/replicated_render_on.h"
+#include "sampling/point_set.h"
+
+namespace irad {
+
+struct ReplicatedRender::Impl {
+    const VulkanContext* ctx = nullptr;
+    Scene scene;
+    RenderSettings settings;
+    ReplicateStatistics statistics;
+    RenderStats stats;
+    uint64_t jittersUsed = 0;  // Halton jitter points taken by the replicates so far
+    double lastSeconds = 0;
+};
+
+RenderSettings ReplicatedRender::replicateSettings(const RenderSettings& settings, uint32_t k) {
+    RenderSettings s = settings;
+    // A seed scrambles Halton's digits (random-digit scrambling) or seeds PCG32; Halton and
+    // Hammersley themselves have nothing to randomise.
+    if (s.sampler != SamplerKind::Random) s.sampler = SamplerKind::Scrambled;
+    // hashCombine is a bijection in k: distinct replicates never share a seed.
+    s.seed = hashCombine(splitMix64(settings.seed), k);
+    return s;
+}
+
+ReplicatedRender::ReplicatedRender(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+ReplicatedRender::~ReplicatedRender() = default;
+
+Status ReplicatedRender::addReplicate(const ProgressCallback& progress) {
+    Impl& m = *impl_;
+    auto start = std::chrono::steady_clock::now();
+    const RenderSettings s = replicateSettings(m.settings, m.statistics.count());
+    std::unique_ptr<RenderSession::Impl> session;
+    try {
+        auto made = RenderSession::Impl::walkAndCreate(*m.ctx, m.scene, s, progress, nullptr, m.jittersUsed);
+        if (!made) return made.status();
+        session = std::move(*made);
+    } catch (const std::bad_alloc&) {
+        return Status::failure(m.scene.source + ": not enough memory for " + std::to_string(s.paths) +
+                               " paths (lower RenderSettings::paths or RenderSettings::maxVpls)");
+    }
+    if (Status st = session->renderPasses(session->passes, progress); !st) return st;
+    auto image = session->readback();
+    if (!image) return image.status();
+    if (Status st = m.statistics.add(*image); !st) return st;
+    m.jittersUsed += session->passes;
+    const RenderStats& r = session->stats;
+    if (m.statistics.count() == 1) m.stats.log = r.log;
+    m.stats.walkSeconds += r.walkSeconds;
+    m.stats.shadowSeconds += r.shadowSeconds;
+    m.stats.shadingSeconds += r.shadingSeconds;
+    m.stats.resolveSeconds += r.resolveSeconds;
+    m.stats.totalSeconds += r.totalSeconds;
+    m.stats.vplCount += r.vplCount;
+    m.stats.pathCount += r.pathCount;
+    m.stats.levels = std::max(m.stats.levels, r.levels);
+    m.stats.energyLeftOut = r.energyLeftOut;
+    m.lastSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return {};
+}
+
+uint32_t ReplicatedRender::replicates() const { return impl_->statistics.count(); }
+const ReplicateStatistics& ReplicatedRender::statistics() const { return impl_->statistics; }
+double ReplicatedRender::lastReplicateSeconds() const { return impl_->lastSeconds; }
+const RenderStats& ReplicatedRender::stats() const { return impl_->stats; }
+
+Result<Image> ReplicatedRender::image() const {
+    if (impl_->statistics.count() == 0) return Status::failure("no replicate rendered yet: call addReplicate first");
+    return impl_->statistics.mean();
+}
+
+Result<double> ReplicatedRender::estimate() const { return estimateRelRmseLit(impl_->statistics); }
+
+Result<std::unique_ptr<ReplicatedRender>> beginReplicatedOn(const VulkanContext& ctx, const Scene& scene,
+                                                            const RenderSettings& settings) {
+    auto impl = std::make_unique<ReplicatedRender::Impl>();
+    impl->ctx = &ctx;
+    impl->scene = scene;
+    impl->settings = settings;
+    return std::make_unique<ReplicatedRender>(std::move(impl));
+}
+
+}  // namespace irad
