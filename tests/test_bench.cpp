@@ -237,7 +237,7 @@ TEST(Bench, TinySweepWritesWellFormedCsvPlotAndSummary) {
     EXPECT_NE(summary.find("slope pathtracer"), std::string::npos) << summary;
     EXPECT_NE(r.output.find("reference: cached "), std::string::npos) << r.output;
 
-    // The second run reuses the reference, and the CSV cached for `render --target-error`.
+    // The second run reuses the reference.
     CommandResult again = irad("bench -o " + dir + "/again --width 16 --height 16 --samplers halton --min-paths 4"
                                " --max-paths 4 --ref-spp 16 --pt-max-spp 0 --floor-paths 0 --shadow-res-values none"
                                " --clamp-values none --sizes none --interleave-values none",
@@ -336,10 +336,11 @@ TEST(Bench, RenderTargetErrorUsesTheChosenSetting) {
     CommandResult both = irad("render --target-error 0.1 --bench-csv " + csv + " --paths 8 -o " + out);
     EXPECT_EQ(both.exitCode, 2) << both.output;
     EXPECT_NE(both.output.find("--paths"), std::string::npos) << both.output;
-    // Without --bench-csv it looks for this scene's bench in the cache, and says what to do.
-    CommandResult missing = irad("render --target-error 0.1 -o " + out, freshCache("target_render_cache"));
+    // A bench CSV that is not there is a one-line error naming it (without --bench-csv,
+    // --target-error is the progressive render's stopping rule instead: test_cli_progressive).
+    CommandResult missing = irad("render --target-error 0.1 --bench-csv /nonexistent/bench.csv -o " + out);
     EXPECT_EQ(missing.exitCode, 1) << missing.output;
-    EXPECT_NE(missing.output.find("run 'irad bench' first"), std::string::npos) << missing.output;
+    EXPECT_NE(missing.output.find("/nonexistent/bench.csv"), std::string::npos) << missing.output;
 }
 
 TEST(Bench, AnswersHelpAndRejectsBadOptions) {

@@ -55,7 +55,7 @@ TEST(CliOptions, BadChoicesAreUsageErrorsNamingTheValue) {
     EXPECT_EQ(r.exitCode, 2) << r.output;
     // The bench rows --target-error chooses from were measured with the defaults of these.
     for (const char* option : {"--clamp-kind distance", "--brdf gltf", "--vpl-placement view", "--compensate 4"}) {
-        CommandResult t = runIrad(std::string("render --target-error 0.1 ") + option + " -o " +
+        CommandResult t = runIrad(std::string("render --target-error 0.1 --bench-csv bench.csv ") + option + " -o " +
                                outputPath("cli_options_bad.exr"));
         EXPECT_EQ(t.exitCode, 2) << option << "\n" << t.output;
         std::string name = std::string(option).substr(0, std::string(option).find(' '));

@@ -1,4 +1,4 @@
-add_executable(irad main.cpp cli_args.cpp setting_names.cpp output_files.cpp animate.cpp merge.cpp scene_source.cpp reference_cache.cpp bench.cpp bench_csv.cpp plot.cpp)
+add_executable(irad main.cpp render_estimate.cpp cli_args.cpp setting_names.cpp output_files.cpp animate.cpp merge.cpp scene_source.cpp reference_cache.cpp bench.cpp bench_csv.cpp plot.cpp)
 target_link_libraries(irad PRIVATE irad::engine)
 target_compile_options(irad PRIVATE -Wall -Wextra)
 

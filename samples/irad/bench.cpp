@@ -583,7 +583,8 @@ int Bench::run() {
         if (!out) return std::fprintf(stderr, "irad: %s: cannot write file\n", txt.c_str()), 1;
     }
     std::printf("%s", text.c_str());
-    // The latest bench of this scene, for `irad render --target-error` without --bench-csv.
+    // The latest bench of this scene, kept where a later `irad render --target-error E --bench-csv`
+    // can be pointed at it (the line below names the file).
     if (opt_.useCache) {
         std::string cached = benchCachePath(sceneName_, sceneContentHash(scene_));
         if (!cached.empty() && makeDirectories(cached.substr(0, cached.find_last_of('/'))) &&

@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <algorithm>
 #include <functional>
 #include <map>
 
@@ -36,7 +37,19 @@ const char* kRenderUsage =
     "                      map, and print the shadow maps' error against it (visibility: relRMSE_lit E)\n"
     "  --exposure E        preview exposure in stops (default 0)\n"
     "  --width W --height H  image size (default 512 x 512)\n"
-    "  --paths N           light paths (default 256)\n"
+    "  --paths N           render exactly N light paths (a fixed N); without it the render is\n"
+    "                      progressive: scrambled replicates are added until irad's own error estimate\n"
+    "                      reaches --target-error or --time runs out, whichever comes first\n"
+    "  --target-error E    progressive: stop once the estimated relRMSE_lit is <= E (default 0.1)\n"
+    "  --time S            progressive: stop before a replicate would end past S seconds (default 30)\n"
+    "  --replicate-paths n progressive: light paths per replicate (default 32)\n"
+    "  --replicates K      fixed N: the error estimate's replicates, ceil(N / K) paths each, rendered\n"
+    "                      after the image (default 8, at least 4)\n"
+    "  --error-image F.png the per-pixel error estimate on irad compare's error-image ramp\n"
+    "  Every render ends with the line 'estimate: relRMSE_lit E' (on stdout), irad's estimate of its\n"
+    "  relRMSE_lit against the converged image, from independently scrambled replicates; E is also\n"
+    "  stored in the EXR header (irad.estimate.relRMSE_lit). It sees noise, not the bias that every\n"
+    "  replicate shares (clamp, shadow-map resolution, interleave filter; docs/error-estimate.md)\n"
     "  --sampler S         halton | hammersley | scrambled | random (default halton)\n"
     "  --seed S            seed of the scrambled and random samplers (default 0)\n"
     "  --max-bounces B     reflections on the way to the camera; 0: emitters only (default: no limit)\n"
@@ -56,12 +69,10 @@ const char* kRenderUsage =
     "                      of the VPLs, a geometry-aware filter restores the rest (default 1: off)\n"
     "  --batch K           VPLs shaded per pass (default 32; raised when it would take more than\n"
     "                      4096 passes, which float32 accumulation could not sum to 1e-4)\n"
-    "  --target-error E    use the cheapest measured setting with relRMSE_lit <= E from a bench CSV:\n"
-    "                      it sets --paths, --sampler, --shadow-res, --clamp, --interleave and\n"
-    "                      --batch (do not give them);\n"
-    "                      rows at this image size are used, else those of the CSV's largest size\n"
-    "  --bench-csv FILE    the CSV for --target-error (default: the CSV of the latest 'irad bench'\n"
-    "                      of this scene, kept in the cache directory; see 'irad bench --help')\n"
+    "  --bench-csv FILE    with --target-error E: render the cheapest setting of this 'irad bench' CSV\n"
+    "                      measured at relRMSE_lit <= E (a fixed N): it sets --paths, --sampler,\n"
+    "                      --shadow-res, --clamp, --interleave and --batch (do not give them); rows\n"
+    "                      at this image size are used, else those of the CSV's largest size\n"
     "  --shard k/K         render only shard k (0 <= k < K) of K into -o PART.exr, for 'irad merge'\n"
     "                      (docs/cluster.md)\n"
     "  --validation        enable the Vulkan validation layer (also IRAD_VALIDATION=1)\n";
@@ -213,10 +224,23 @@ std::string parseRender(const std::vector<std::string>& args, RenderOptions& out
         {"--compensate", unmeasured("--compensate", [&](const std::string& v) { return integerOption("--compensate", 0, 1 << 20, [&](long long x) { out.compensateSpp = uint32_t(x); }, v); })},
         {"--target-error", [&](const std::string& v) {
              float e;
-             if (!parseFloat(v, e) || e <= 0) return "--target-error expects a number > 0, got '" + v + "'";
+             if (!parseFloat(v, e) || !(e > 0) || !std::isfinite(e))
+                 return "--target-error expects a number > 0, got '" + v + "'";
              out.targetError = e;
+             out.targetErrorGiven = true;
              return std::string();
          }},
+        {"--time", [&](const std::string& v) {
+             float t;
+             if (!parseFloat(v, t) || !(t > 0) || !std::isfinite(t))
+                 return "--time expects a number of seconds > 0, got '" + v + "'";
+             out.timeBudget = t;
+             out.timeGiven = true;
+             return std::string();
+         }},
+        {"--replicate-paths", [&](const std::string& v) { return integerOption("--replicate-paths", 1, 100000000, [&](long long x) { out.replicatePaths = uint32_t(x); }, v); }},
+        {"--replicates", [&](const std::string& v) { return integerOption("--replicates", 4, 4096, [&](long long x) { out.replicates = uint32_t(x); }, v); }},
+        {"--error-image", [&](const std::string& v) { out.errorImage = v; return std::string(); }},
         {"--bench-csv", [&](const std::string& v) { out.benchCsv = v; return std::string(); }},
         {"--oracle", [&](const std::string& v) { out.oracle = v; return std::string(); }},
         {"--shard", [&](const std::string& v) {
@@ -233,12 +257,26 @@ std::string parseRender(const std::vector<std::string>& args, RenderOptions& out
     if (positionals.size() > 1) return "render takes one scene, got '" + positionals[1] + "' too";
     if (!positionals.empty()) out.scene = positionals[0];
     if (args.empty()) out.png = "cornell.png";
-    if (out.targetError && !chosenByTarget.empty())
+    const bool benchChoice = !out.benchCsv.empty();
+    if (benchChoice && !chosenByTarget.empty())
         return "--target-error chooses " + chosenByTarget.front() + " itself; give one or the other";
-    if (out.targetError && !notMeasured.empty())
+    if (benchChoice && !notMeasured.empty())
         return "--target-error uses settings 'irad bench' measured with the default " + notMeasured.front() +
                "; give one or the other";
-    if (!out.benchCsv.empty() && !out.targetError) return "--bench-csv needs --target-error";
+    if (benchChoice && !out.targetErrorGiven) return "--bench-csv needs --target-error";
+    const bool pathsGiven = std::find(chosenByTarget.begin(), chosenByTarget.end(), "--paths") != chosenByTarget.end();
+    // A fixed N: given, chosen from a bench, or what a shard, the oracle or the compensation needs
+    // (each replays or splits one walk).
+    out.progressive = !pathsGiven && !benchChoice && !out.shard && out.oracle.empty() && out.compensateSpp == 0;
+    if (!out.progressive && !benchChoice && out.targetErrorGiven)
+        return std::string("--target-error stops a progressive render, which ") +
+               (pathsGiven ? "--paths" : out.shard ? "--shard" : !out.oracle.empty() ? "--oracle" : "--compensate") +
+               " (a fixed N) is not; give one or the other";
+    if (!out.progressive && out.timeGiven)
+        return std::string("--time bounds a progressive render, which ") +
+               (pathsGiven ? "--paths" : benchChoice ? "--bench-csv" : out.shard ? "--shard" : !out.oracle.empty() ? "--oracle" : "--compensate") +
+               " (a fixed N) is not; give one or the other";
+    if (out.shard && !out.errorImage.empty()) return "--shard writes a part, which has no error estimate: drop --error-image";
     if (!outputGiven && !out.scene.empty() && out.scene.rfind("builtin:", 0) != 0)
         return "render needs -o OUT.exr when a scene file is given";
     if (out.shard && !outputGiven) return "--shard needs -o PART.exr (the part's file)";

@@ -21,10 +21,21 @@ struct RenderOptions {
     float exposure = 0;
     bool validation = false;
     RenderSettings settings;
-    // --target-error: the cheapest setting of a bench CSV reaching relRMSE_lit <= E replaces
-    // --paths, --sampler, --shadow-res and --clamp (which may then not be given).
-    std::optional<double> targetError;
-    std::string benchCsv;  // empty: the scene's latest `irad bench` CSV in the cache
+    // Without --paths (and --bench-csv, --shard, --oracle, --compensate, which render a fixed N)
+    // the render is progressive: replicates of `replicatePaths` paths are added until irad's
+    // estimate is at most targetError or the time budget is spent (render_estimate.h).
+    bool progressive = true;
+    double targetError = 0.1;  // --target-error E
+    double timeBudget = 30;    // --time S, seconds
+    bool targetErrorGiven = false, timeGiven = false;
+    uint32_t replicatePaths = 32;  // --replicate-paths n
+    // --replicates K: the replicates that estimate a fixed-N render's error, ceil(N / K) paths each.
+    uint32_t replicates = 8;
+    std::string errorImage;  // --error-image FILE.png: the per-pixel estimate (empty: none)
+    // --target-error E --bench-csv CSV: the cheapest setting of the bench CSV reaching
+    // relRMSE_lit <= E replaces --paths, --sampler, --shadow-res, --clamp, --interleave and
+    // --batch (which may then not be given), and renders that fixed N.
+    std::string benchCsv;  // empty: no bench choice
     bool sizeGiven = false;
     // --compensate SPP: add Kollig & Keller's compensation of the clamp, traced with SPP gather
     // paths per pixel (0: none).

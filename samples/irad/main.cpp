@@ -24,6 +24,7 @@
 #include "merge.h"
 #include "progress_bar.h"
 #include "reference_cache.h"
+#include "render_estimate.h"
 #include "scene_source.h"
 
 namespace {
@@ -53,32 +54,28 @@ double secondsSince(std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-// --target-error: the cheapest row of the bench CSV (--bench-csv, else this scene's latest bench
-// in the cache) reaching relRMSE_lit <= E at this image size (else at the CSV's largest size)
-// sets N, the sampler, the shadow resolution, the clamp and the interleaving.
-Status applyTargetError(cli::RenderOptions& opt, const Scene& scene) {
+// --target-error --bench-csv: the cheapest row of the bench CSV reaching relRMSE_lit <= E at
+// this image size (else at the CSV's largest size) sets N, the sampler, the shadow resolution,
+// the clamp and the interleaving.
+Status applyTargetError(cli::RenderOptions& opt) {
     const std::string sceneName = cli::sceneDisplayName(opt.scene);
-    std::string csv = opt.benchCsv.empty() ? cli::benchCachePath(sceneName, cli::sceneContentHash(scene)) : opt.benchCsv;
-    if (csv.empty()) return Status::failure("--target-error: no cache directory to find a bench CSV in; give --bench-csv");
+    const std::string& csv = opt.benchCsv;
     auto rows = cli::readBenchCsv(csv);
-    if (!rows)
-        return Status::failure(opt.benchCsv.empty() ? "--target-error: no bench of " + sceneName + " in the cache (" +
-                                                          csv + "); run 'irad bench' first or give --bench-csv"
-                                                    : rows.message());
+    if (!rows) return rows.status();
     std::vector<cli::BenchRow> sceneRows;
     for (const cli::BenchRow& r : *rows)
         if (r.scene == sceneName) sceneRows.push_back(r);
     if (sceneRows.empty()) return Status::failure(csv + ": no rows for scene " + sceneName);
     uint32_t w = opt.settings.width, h = opt.settings.height;
-    cli::TargetChoice c = cli::cheapestMeeting(sceneRows, *opt.targetError, w, h);
+    cli::TargetChoice c = cli::cheapestMeeting(sceneRows, opt.targetError, w, h);
     if (c.candidates == 0) {
         cli::largestSize(sceneRows, w, h);
-        c = cli::cheapestMeeting(sceneRows, *opt.targetError, w, h);
+        c = cli::cheapestMeeting(sceneRows, opt.targetError, w, h);
     }
     char buf[1024];
     if (!c.found) {
         std::snprintf(buf, sizeof buf, "%s: no measured setting reaches relRMSE_lit <= %g at %ux%u", csv.c_str(),
-                      *opt.targetError, w, h);
+                      opt.targetError, w, h);
         std::string best = c.best ? " (best " + std::to_string(sceneRows[*c.best].relRmseLit) + ": " +
                                         cli::describeSettings(sceneRows[*c.best]) + ")"
                                   : std::string();
@@ -96,7 +93,7 @@ Status applyTargetError(cli::RenderOptions& opt, const Scene& scene) {
     std::snprintf(buf, sizeof buf,
                   "target-error %g: %s N=%llu shadow-res %u clamp %g interleave %u batch %u (measured relRMSE_lit %.4g in %.3g s "
                   "at %ux%u; %s)",
-                  *opt.targetError, r.sampler.c_str(), static_cast<unsigned long long>(r.paths), r.shadowRes, r.clamp,
+                  opt.targetError, r.sampler.c_str(), static_cast<unsigned long long>(r.paths), r.shadowRes, r.clamp,
                   r.interleave, r.batch, r.relRmseLit, r.totalS, r.width, r.height, csv.c_str());
     std::fprintf(stderr, "%s\n", buf);
     if (r.width != opt.settings.width || r.height != opt.settings.height)
@@ -179,37 +176,60 @@ int runRender(const std::vector<std::string>& args) {
     std::vector<cli::OutputFile> outputs{{"-o", opt.output, ".exr"}};
     if (!opt.png.empty()) outputs.push_back({"--png", opt.png, ".png"});
     if (!opt.oracle.empty()) outputs.push_back({"--oracle", opt.oracle, ".exr"});
+    if (!opt.errorImage.empty()) outputs.push_back({"--error-image", opt.errorImage, ".png"});
     if (int code = checkOutputs(outputs, "render")) return code;
     auto loadStart = std::chrono::steady_clock::now();
     auto scene = loadScene(opt.scene);
     if (!scene) return fail(scene.message());
     double loadSeconds = secondsSince(loadStart);
-    if (opt.targetError)
-        if (Status s = applyTargetError(opt, *scene); !s) return fail(s.message());
+    if (!opt.benchCsv.empty())
+        if (Status s = applyTargetError(opt); !s) return fail(s.message());
     DeviceOptions device;
     device.validation = opt.validation || validationFromEnvironment();
     auto renderer = Renderer::create(device);
     if (!renderer) return fail(renderer.message());
     if (opt.shard) return cli::renderShard(**renderer, *scene, opt, loadSeconds);
-    cli::ProgressBar bar;
     RenderStats stats;
-    Image oracle;
-    auto image = opt.oracle.empty()
-                     ? (*renderer)->render(*scene, opt.settings, &stats,
-                                           [&](const char* phase, double f) { bar.update(phase, f); })
-                     : renderWithOracle(**renderer, *scene, opt.settings, stats, oracle, bar);
-    bar.finish();
-    if (!image) return fail(image.message());
-    for (const std::string& line : stats.log.lines) std::fprintf(stderr, "%s\n", cli::inCliTerms(line).c_str());
-    if (!opt.oracle.empty()) {
-        if (Status s = reportVisibilityError(*image, oracle, opt.oracle); !s) return fail(s.message());
+    Image image;
+    cli::EstimateReport estimate;
+    if (opt.progressive) {
+        auto progressive = cli::renderProgressive(**renderer, *scene, opt);
+        if (!progressive) return fail(progressive.message());
+        image = std::move(progressive->image);
+        stats = progressive->stats;
+        estimate = progressive->estimate;
+        for (const std::string& line : stats.log.lines)
+            std::fprintf(stderr, "%s\n", cli::inCliTerms(line).c_str());
+        std::fprintf(stderr, "%s\n", cli::describeStop(*progressive, opt).c_str());
+    } else {
+        cli::ProgressBar bar;
+        Image oracle;
+        auto rendered = opt.oracle.empty()
+                            ? (*renderer)->render(*scene, opt.settings, &stats,
+                                                  [&](const char* phase, double f) { bar.update(phase, f); })
+                            : renderWithOracle(**renderer, *scene, opt.settings, stats, oracle, bar);
+        bar.finish();
+        if (!rendered) return fail(rendered.message());
+        image = std::move(*rendered);
+        for (const std::string& line : stats.log.lines)
+            std::fprintf(stderr, "%s\n", cli::inCliTerms(line).c_str());
+        if (!opt.oracle.empty()) {
+            if (Status s = reportVisibilityError(image, oracle, opt.oracle); !s) return fail(s.message());
+        }
+        auto estimated = cli::estimateFixedRender(**renderer, *scene, opt);
+        if (!estimated) return fail(estimated.message());
+        estimate = std::move(*estimated);
+        std::fprintf(stderr, "estimate: from %u scrambled replicates of %u paths rendered after the image, %.2f s\n",
+                     estimate.replicates, estimate.pathsPerReplicate, estimate.seconds);
     }
     double compensationSeconds = 0;
     if (opt.compensateSpp > 0)
-        if (Status s = addClampCompensation(*scene, opt, *image, compensationSeconds); !s) return fail(s.message());
-    if (Status s = writeExr(*image, opt.output); !s) return fail(s.message());
+        if (Status s = addClampCompensation(*scene, opt, image, compensationSeconds); !s) return fail(s.message());
+    if (Status s = writeExr(image, opt.output, cli::estimateNumbers(estimate)); !s) return fail(s.message());
+    if (!opt.errorImage.empty())
+        if (Status s = writePng(estimate.errorImage, opt.errorImage); !s) return fail(s.message());
     if (!opt.png.empty())
-        if (Status s = writePng(*image, opt.png, opt.exposure); !s) return fail(s.message());
+        if (Status s = writePng(image, opt.png, opt.exposure); !s) return fail(s.message());
     // The total is the render's and the compensation's: both are the image's cost.
     std::fprintf(stderr,
                  "device: %s\ntime: load %.3f s, walk %.3f s, shadow maps %.3f s, shading %.3f s, "
@@ -218,7 +238,10 @@ int runRender(const std::vector<std::string>& args) {
                  stats.shadingSeconds, stats.resolveSeconds, compensationSeconds, stats.totalSeconds + compensationSeconds,
                  static_cast<unsigned long long>(stats.vplCount), stats.levels,
                  static_cast<unsigned long long>(stats.pathCount));
-    std::fprintf(stderr, "wrote %s%s%s\n", opt.output.c_str(), opt.png.empty() ? "" : " and ", opt.png.c_str());
+    std::fprintf(stderr, "wrote %s%s%s%s%s\n", opt.output.c_str(), opt.png.empty() ? "" : " and ", opt.png.c_str(),
+                 opt.errorImage.empty() ? "" : " and ", opt.errorImage.c_str());
+    // Last, on a line of its own: what scripts read.
+    std::printf("estimate: relRMSE_lit %.6g\n", estimate.relRmseLit);
     return 0;
 }
 
