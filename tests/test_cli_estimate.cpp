@@ -43,9 +43,9 @@ TEST(CliEstimate, FixedRenderIsTheLibrarysImageAndEndsWithItsEstimate) {
     EXPECT_TRUE(fileExists(err));
     auto numbers = irad::readExrNumbers(exr);
     ASSERT_TRUE(numbers.ok()) << numbers.message();
-    ASSERT_EQ(numbers->count("irad.estimate.relRMSE_lit"), 1u);
-    EXPECT_NEAR(numbers->at("irad.estimate.relRMSE_lit"), e, 1e-5 * e);
-    EXPECT_EQ(numbers->at("irad.estimate.replicates"), 8.0);
+    ASSERT_EQ(numbers->count("irad_estimate.relRMSE_lit"), 1u);
+    EXPECT_NEAR(numbers->at("irad_estimate.relRMSE_lit"), e, 1e-5 * e);
+    EXPECT_EQ(numbers->at("irad_estimate.replicates"), 8.0);
     // --paths N is the fixed-N render of old: the library's image bit for bit.
     irad::RenderSettings s;
     s.width = s.height = 24;
@@ -69,7 +69,7 @@ TEST(CliEstimate, ProgressiveStopsAtTheTargetError) {
     EXPECT_LE(e, 10);
     auto numbers = irad::readExrNumbers(exr);
     ASSERT_TRUE(numbers.ok());
-    EXPECT_NEAR(numbers->at("irad.estimate.relRMSE_lit"), e, 1e-5 * e);
+    EXPECT_NEAR(numbers->at("irad_estimate.relRMSE_lit"), e, 1e-5 * e);
 }
 
 TEST(CliEstimate, ProgressiveStopsAtTheTimeBudgetAndShowsTheRunningEstimate) {

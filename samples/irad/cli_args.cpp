@@ -48,7 +48,7 @@ const char* kRenderUsage =
     "  --error-image F.png the per-pixel error estimate on irad compare's error-image ramp\n"
     "  Every render ends with the line 'estimate: relRMSE_lit E' (on stdout), irad's estimate of its\n"
     "  relRMSE_lit against the converged image, from independently scrambled replicates; E is also\n"
-    "  stored in the EXR header (irad.estimate.relRMSE_lit). It sees noise, not the bias that every\n"
+    "  stored in the EXR header (irad_estimate.relRMSE_lit). It sees noise, not the bias that every\n"
     "  replicate shares (clamp, shadow-map resolution, interleave filter; docs/error-estimate.md)\n"
     "  --sampler S         halton | hammersley | scrambled | random (default halton)\n"
     "  --seed S            seed of the scrambled and random samplers (default 0)\n"

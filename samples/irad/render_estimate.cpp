@@ -108,9 +108,9 @@ std::string describeStop(const ProgressiveResult& result, const RenderOptions& o
 }
 
 ExrNumbers estimateNumbers(const EstimateReport& estimate) {
-    return {{"irad.estimate.relRMSE_lit", estimate.relRmseLit},
-            {"irad.estimate.replicates", double(estimate.replicates)},
-            {"irad.estimate.pathsPerReplicate", double(estimate.pathsPerReplicate)}};
+    return {{"irad_estimate.relRMSE_lit", estimate.relRmseLit},
+            {"irad_estimate.replicates", double(estimate.replicates)},
+            {"irad_estimate.pathsPerReplicate", double(estimate.pathsPerReplicate)}};
 }
 
 }  // namespace irad::cli

@@ -26,7 +26,7 @@ struct Image {
 // through: the file it names is replaced and the link kept (writePng does the same).
 Status writeExr(const Image& image, const std::string& path);
 // Named numbers kept in an EXR header beside the pixels, as double attributes (irad render
-// stores its error estimate there: "irad.estimate.relRMSE_lit", "irad.estimate.replicates").
+// stores its error estimate there: "irad_estimate.relRMSE_lit", "irad_estimate.replicates").
 using ExrNumbers = std::map<std::string, double>;
 Status writeExr(const Image& image, const std::string& path, const ExrNumbers& numbers);
 // Every double attribute of the file's header.
