@@ -154,10 +154,12 @@ TEST(ReplicatedRender, EstimateBracketsTheTrueErrorOfAFixedRender) {
 }
 
 // Replicates are whole renders of independent walks: replicate 0 of a replicated render is the
-// scrambled render of replicateSettings(settings, 0), bit for bit but for the jitter, which
-// replicate 0 takes from the start of the sequence just as a plain render does.
+// plain render of replicateSettings(settings, 0), bit for bit, where both have the same passes
+// (one VPL a pass: more passes than either minimum) and replicate 0 takes its jitters from the
+// start of the sequence, as a plain render does.
 TEST(ReplicatedRender, FirstReplicateIsThePlainRenderOfItsSettings) {
     RenderSettings s = smallBox(16);
+    s.vplsPerBatch = 1;
     auto rr = replicated(s, 1);
     ASSERT_TRUE(rr);
     Image plain = test::renderOrFail(cornellBox(), ReplicatedRender::replicateSettings(s, 0));

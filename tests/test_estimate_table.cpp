@@ -63,10 +63,14 @@ TEST(EstimateTable, DISABLED_Table) {
                                       {"point-light-sphere", pointLightSphere(0.5f, 3.14159265f), 0, 1.0f}};
     auto renderer = Renderer::create();  // no validation layer: this is a measurement, not a test of the API
     ASSERT_TRUE(renderer.ok()) << renderer.message();
-    std::ofstream table(test::outputPath("estimate_table.md"));
+    std::ofstream table(test::outputPath("estimate_table.md"), std::ios::app);
     table << "| scene | N | VPLs | true relRMSE_lit | less reference noise | estimate | true / estimate | "
-             "corrected / estimate | render s | estimate s |\n|---|---|---|---|---|---|---|---|---|---|\n";
+             "corrected / estimate | replicates' mean: corrected / estimate | render s | estimate s |\n"
+             "|---|---|---|---|---|---|---|---|---|---|---|\n";
+    // IRAD_ESTIMATE_SCENES: a comma-separated subset of the names (default: all).
+    const std::string only = std::getenv("IRAD_ESTIMATE_SCENES") ? std::getenv("IRAD_ESTIMATE_SCENES") : "";
     for (const TableScene& ts : scenes) {
+        if (!only.empty() && ("," + only + ",").find("," + ts.name + ",") == std::string::npos) continue;
         RenderSettings base;
         base.width = base.height = size;
         base.camera = ts.camera;
@@ -100,12 +104,16 @@ TEST(EstimateTable, DISABLED_Table) {
             for (uint32_t k = 0; k < kReplicates; ++k) ASSERT_TRUE((*rr)->addReplicate().ok());
             auto e = (*rr)->estimate();
             ASSERT_TRUE(e.ok()) << e.message();
-            const double t = truth->relRmseLit;
+            // The error the replicates estimate directly: their own mean's.
+            auto meanTruth = compareImages(*(*rr)->image(), reference);
+            ASSERT_TRUE(meanTruth.ok());
+            const double t = truth->relRmseLit, tm = meanTruth->relRmseLit;
             const double corrected = std::sqrt(std::max(0.0, t * t - referenceNoise2));
+            const double meanCorrected = std::sqrt(std::max(0.0, tm * tm - referenceNoise2));
             char row[512];
-            std::snprintf(row, sizeof row, "| %s | %u | %llu | %.4f | %.4f | %.4f | %.2f | %.2f | %.1f | %.1f |\n",
+            std::snprintf(row, sizeof row, "| %s | %u | %llu | %.4f | %.4f | %.4f | %.2f | %.2f | %.2f | %.1f | %.1f |\n",
                           ts.name.c_str(), paths, static_cast<unsigned long long>(stats.vplCount), t, corrected, *e,
-                          t / *e, corrected / *e, stats.totalSeconds, (*rr)->stats().totalSeconds);
+                          t / *e, corrected / *e, meanCorrected / *e, stats.totalSeconds, (*rr)->stats().totalSeconds);
             table << row << std::flush;
             std::printf("%s", row);
             std::fflush(stdout);

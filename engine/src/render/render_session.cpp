@@ -28,9 +28,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-// At least this many passes, so that even a handful of VPLs (or none) sees that many jittered
-// pixel samples: the jitter is what antialiases edges and directly seen emitters.
-constexpr uint32_t kMinPasses = 16;
 // Distinct sub-pixel jitters; passes beyond it reuse them cyclically.
 constexpr uint32_t kMaxJitters = 4096;
 
@@ -118,13 +115,13 @@ constexpr uint64_t kMaxPassesForAccuracy = 4096;
 
 // Shadow maps held at once: as many VPLs per pass as asked (more, when that would take more than
 // kMaxPassesForAccuracy passes), within the device's layer limit and 512 MiB of depth; fewer when
-// there are few VPLs, so that there are at least kMinPasses passes.
-uint32_t batchSizeFor(const RenderSettings& s, const VulkanContext& ctx, size_t vplCount) {
+// there are few VPLs, so that there are at least minPasses passes.
+uint32_t batchSizeFor(const RenderSettings& s, const VulkanContext& ctx, size_t vplCount, uint32_t minPasses) {
     uint64_t byMemory = std::max<uint64_t>(1, (512ull << 20) / shadowSlotBytes(s.shadowResolution));
     // A batch's cube array, and a framebuffer over as many of its cubes as one render pass holds.
     const VkPhysicalDeviceLimits& limits = ctx.properties().limits;
     uint64_t byLayers = std::max<uint32_t>(1, std::min(limits.maxImageArrayLayers, limits.maxFramebufferLayers) / 6);
-    uint64_t byPasses = std::max<uint64_t>(1, (vplCount + kMinPasses - 1) / kMinPasses);
+    uint64_t byPasses = std::max<uint64_t>(1, (vplCount + minPasses - 1) / minPasses);
     uint64_t byAccuracy = (vplCount + kMaxPassesForAccuracy - 1) / kMaxPassesForAccuracy;
     uint64_t wanted = std::max<uint64_t>(s.vplsPerBatch, byAccuracy);
     return uint32_t(std::min({wanted, byMemory, byLayers, byPasses}));
@@ -211,7 +208,8 @@ Result<std::unique_ptr<RenderSession::Impl>> RenderSession::Impl::walkAndCreate(
                                                                                 const RenderSettings& settings,
                                                                                 const ProgressCallback& progress,
                                                                                 const Shard* shard,
-                                                                                uint64_t jitterOffset) {
+                                                                                uint64_t jitterOffset,
+                                                                                uint32_t minPasses) {
     auto start = Clock::now();
     auto prepared = prepare(ctx, scene, settings);
     if (!prepared) return prepared.status();
@@ -237,6 +235,7 @@ Result<std::unique_ptr<RenderSession::Impl>> RenderSession::Impl::walkAndCreate(
     for (std::string& line : placed.log) m.stats.log.lines.push_back(std::move(line));
     m.stats.log.lines.push_back("camera: " + m.camera.description);
     m.jitterOffset = jitterOffset;
+    m.minPasses = minPasses;
     if (Status s = m.createPasses(walk.vpls, shard); !s) return s;
     if (shard) m.stats.vplCount = m.vplCount;
     m.stats.totalSeconds = secondsSince(start);
@@ -263,9 +262,10 @@ Result<std::unique_ptr<RenderSession>> RenderSession::Impl::beginWithVpls(const 
     return std::make_unique<RenderSession>(std::move(impl));
 }
 
-uint32_t RenderSession::Impl::passCountFor(const VulkanContext& ctx, const RenderSettings& settings, uint64_t vpls) {
-    const uint32_t b = std::max<uint32_t>(1, batchSizeFor(settings, ctx, size_t(vpls)));
-    return std::max<uint32_t>(kMinPasses, uint32_t((vpls + b - 1) / b));
+uint32_t RenderSession::Impl::passCountFor(const VulkanContext& ctx, const RenderSettings& settings, uint64_t vpls,
+                                           uint32_t minPasses) {
+    const uint32_t b = std::max<uint32_t>(1, batchSizeFor(settings, ctx, size_t(vpls), minPasses));
+    return std::max<uint32_t>(minPasses, uint32_t((vpls + b - 1) / b));
 }
 
 Status RenderSession::Impl::createPasses(const std::vector<Vpl>& allVpls, const Shard* shardOfRender) {
@@ -278,8 +278,8 @@ Status RenderSession::Impl::createPasses(const std::vector<Vpl>& allVpls, const 
     }
     totalVplCount = allVpls.size();
     // The whole render's passes, batch and order decide everything below; a shard takes a slice.
-    batch = batchSizeFor(settings, *ctx, allVpls.size());
-    totalPasses = passCountFor(*ctx, settings, allVpls.size());
+    batch = batchSizeFor(settings, *ctx, allVpls.size(), minPasses);
+    totalPasses = passCountFor(*ctx, settings, allVpls.size(), minPasses);
     passStride = passStrideFor(batch, *ctx);
     // Passes run in van der Corput order (0, P/2, P/4, 3P/4, ...): the first k of them are spread
     // evenly over the passes, whose VPL counts and levels differ slightly, so a partial

@@ -25,10 +25,12 @@ struct RenderSession::Impl {
                                                         const RenderSettings& settings, const ProgressCallback& progress);
     // begin()'s walk and passes. With a shard, only that shard's passes (irad/shard.h) are made,
     // and the walk's VPLs are hashed (vplSetHash) for the part's identity. Pass p samples the
-    // pixel at Halton point p + 1 + jitterOffset (see beginWithVpls).
+    // pixel at Halton point p + 1 + jitterOffset (see beginWithVpls); there are at least
+    // minPasses passes.
     static Result<std::unique_ptr<Impl>> walkAndCreate(const VulkanContext& ctx, const Scene& scene,
                                                        const RenderSettings& settings, const ProgressCallback& progress,
-                                                       const Shard* shard, uint64_t jitterOffset = 0);
+                                                       const Shard* shard, uint64_t jitterOffset = 0,
+                                                       uint32_t minPasses = kMinPasses);
     // Begins a session on VPLs the caller made instead of a walk (the dynamic renderer's
     // frames, irad/dynamic.h): the scene is drawn and shaded with exactly these VPLs. With
     // `gpuScene` given, the session draws that scene instead of uploading its own (it must
@@ -43,8 +45,13 @@ struct RenderSession::Impl {
                                                                 uint64_t jitterOffset = 0);
     ~Impl();
 
+    // At least this many passes, so that even a handful of VPLs (or none) sees that many jittered
+    // pixel samples: the jitter is what antialiases edges and directly seen emitters.
+    static constexpr uint32_t kMinPasses = 16;
+
     // The passes a session of `vpls` VPLs with these settings has on this device.
-    static uint32_t passCountFor(const VulkanContext& ctx, const RenderSettings& settings, uint64_t vpls);
+    static uint32_t passCountFor(const VulkanContext& ctx, const RenderSettings& settings, uint64_t vpls,
+                                 uint32_t minPasses = kMinPasses);
 
     // The passes of all `vpls`; only `shard`'s of them are rendered, uploaded and counted.
     Status createPasses(const std::vector<Vpl>& vpls, const Shard* shard = nullptr);
@@ -84,6 +91,7 @@ struct RenderSession::Impl {
     std::vector<uint32_t> cameraOf;
     bool rendersLastPass = true;  // holds the pass the whole render draws last (its G-buffer)
     uint64_t jitterOffset = 0;    // see beginWithVpls
+    uint32_t minPasses = kMinPasses;  // see walkAndCreate
     bool setupRecorded = false;
     std::shared_ptr<GpuScene> gpuScene;  // shared between the frames of a dynamic rendering
     std::unique_ptr<VplSetupPass> vplSetup;

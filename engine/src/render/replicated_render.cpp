@@ -10,6 +10,15 @@
 #include "sampling/point_set.h"
 
 namespace irad {
+namespace {
+
+// A plain render takes at least 16 jittered passes so that its edges are antialiased on their
+// own; a replicate's jitters continue the previous replicates' (see addReplicate), so the
+// replicates together reach that count after a few of them, and each replicate of few VPLs
+// draws 4 G-buffers instead of 16.
+constexpr uint32_t kReplicateMinPasses = 4;
+
+}  // namespace
 
 struct ReplicatedRender::Impl {
     const VulkanContext* ctx = nullptr;
@@ -40,7 +49,8 @@ Status ReplicatedRender::addReplicate(const ProgressCallback& progress) {
     const RenderSettings s = replicateSettings(m.settings, m.statistics.count());
     std::unique_ptr<RenderSession::Impl> session;
     try {
-        auto made = RenderSession::Impl::walkAndCreate(*m.ctx, m.scene, s, progress, nullptr, m.jittersUsed);
+        auto made = RenderSession::Impl::walkAndCreate(*m.ctx, m.scene, s, progress, nullptr, m.jittersUsed,
+                                                       kReplicateMinPasses);
         if (!made) return made.status();
         session = std::move(*made);
     } catch (const std::bad_alloc&) {
