@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "irad/replicated_render.h"
@@ -104,7 +105,14 @@ std::string describeStop(const ProgressiveResult& result, const RenderOptions& o
                   why, opt.targetError, opt.timeBudget, e.relRmseLit, e.replicates, e.pathsPerReplicate,
                   static_cast<unsigned long long>(result.stats.pathCount),
                   static_cast<unsigned long long>(result.stats.vplCount), e.seconds);
-    return buf;
+    std::string line = buf;
+    // Below the fewest replicates the target may stop at, the estimate's own spread is large:
+    // a chi-square of K - 1 degrees of freedom where one splotch dominates.
+    if (e.replicates < kMinReplicates)
+        line += "; with only " + std::to_string(e.replicates) + " replicates the estimate itself is uncertain by about " +
+                std::to_string(int(100.0 / std::sqrt(2.0 * (e.replicates - 1)) + 0.5)) +
+                " % (raise --time or lower the cost of a replicate)";
+    return line;
 }
 
 ExrNumbers estimateNumbers(const EstimateReport& estimate) {
