@@ -165,6 +165,46 @@ Status reportVisibilityError(const Image& image, const Image& oracle, const std:
     return {};
 }
 
+void printLog(const RenderStats& stats) {
+    for (const std::string& line : stats.log.lines) std::fprintf(stderr, "%s\n", cli::inCliTerms(line).c_str());
+}
+
+// Without --paths: replicates until the estimate or the time budget says stop (render_estimate.h).
+Status renderProgressively(Renderer& renderer, const Scene& scene, const cli::RenderOptions& opt, Image& image,
+                           RenderStats& stats, cli::EstimateReport& estimate) {
+    auto progressive = cli::renderProgressive(renderer, scene, opt);
+    if (!progressive) return progressive.status();
+    image = std::move(progressive->image);
+    stats = progressive->stats;
+    estimate = progressive->estimate;
+    printLog(stats);
+    std::fprintf(stderr, "%s\n", cli::describeStop(*progressive, opt).c_str());
+    return {};
+}
+
+// The fixed-N render exactly as the library renders it (and its oracle), then its estimate.
+Status renderFixedN(Renderer& renderer, const Scene& scene, const cli::RenderOptions& opt, Image& image,
+                    RenderStats& stats, cli::EstimateReport& estimate) {
+    cli::ProgressBar bar;
+    Image oracle;
+    auto rendered = opt.oracle.empty()
+                        ? renderer.render(scene, opt.settings, &stats,
+                                          [&](const char* phase, double f) { bar.update(phase, f); })
+                        : renderWithOracle(renderer, scene, opt.settings, stats, oracle, bar);
+    bar.finish();
+    if (!rendered) return rendered.status();
+    image = std::move(*rendered);
+    printLog(stats);
+    if (!opt.oracle.empty())
+        if (Status s = reportVisibilityError(image, oracle, opt.oracle); !s) return s;
+    auto estimated = cli::estimateFixedRender(renderer, scene, opt);
+    if (!estimated) return estimated.status();
+    estimate = std::move(*estimated);
+    std::fprintf(stderr, "estimate: from %u scrambled replicates of %u paths rendered after the image, %.2f s\n",
+                 estimate.replicates, estimate.pathsPerReplicate, estimate.seconds);
+    return {};
+}
+
 int runRender(const std::vector<std::string>& args) {
     cli::RenderOptions opt;
     bool help = false;
@@ -192,36 +232,10 @@ int runRender(const std::vector<std::string>& args) {
     RenderStats stats;
     Image image;
     cli::EstimateReport estimate;
-    if (opt.progressive) {
-        auto progressive = cli::renderProgressive(**renderer, *scene, opt);
-        if (!progressive) return fail(progressive.message());
-        image = std::move(progressive->image);
-        stats = progressive->stats;
-        estimate = progressive->estimate;
-        for (const std::string& line : stats.log.lines)
-            std::fprintf(stderr, "%s\n", cli::inCliTerms(line).c_str());
-        std::fprintf(stderr, "%s\n", cli::describeStop(*progressive, opt).c_str());
-    } else {
-        cli::ProgressBar bar;
-        Image oracle;
-        auto rendered = opt.oracle.empty()
-                            ? (*renderer)->render(*scene, opt.settings, &stats,
-                                                  [&](const char* phase, double f) { bar.update(phase, f); })
-                            : renderWithOracle(**renderer, *scene, opt.settings, stats, oracle, bar);
-        bar.finish();
-        if (!rendered) return fail(rendered.message());
-        image = std::move(*rendered);
-        for (const std::string& line : stats.log.lines)
-            std::fprintf(stderr, "%s\n", cli::inCliTerms(line).c_str());
-        if (!opt.oracle.empty()) {
-            if (Status s = reportVisibilityError(image, oracle, opt.oracle); !s) return fail(s.message());
-        }
-        auto estimated = cli::estimateFixedRender(**renderer, *scene, opt);
-        if (!estimated) return fail(estimated.message());
-        estimate = std::move(*estimated);
-        std::fprintf(stderr, "estimate: from %u scrambled replicates of %u paths rendered after the image, %.2f s\n",
-                     estimate.replicates, estimate.pathsPerReplicate, estimate.seconds);
-    }
+    if (Status s = opt.progressive ? renderProgressively(**renderer, *scene, opt, image, stats, estimate)
+                                   : renderFixedN(**renderer, *scene, opt, image, stats, estimate);
+        !s)
+        return fail(s.message());
     double compensationSeconds = 0;
     if (opt.compensateSpp > 0)
         if (Status s = addClampCompensation(*scene, opt, image, compensationSeconds); !s) return fail(s.message());
