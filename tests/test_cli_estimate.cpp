@@ -81,6 +81,29 @@ TEST(CliEstimate, ProgressiveStopsAtTheTimeBudgetAndShowsTheRunningEstimate) {
     EXPECT_GT(printedEstimate(r.output), 1e-6);
 }
 
+// The furnace (rho = 0.8): 32-path replicates make 16 levels and leave out 0.8^16 = 2.8 % of the
+// light, more than a third of a 0.05 target, so the replicates grow to the 56 paths that make 19.
+TEST(CliEstimate, ProgressiveReplicatesGrowWhereTheWalkWouldLeaveOutTooMuchLight) {
+    const std::string exr = outputPath("estimate_truncation.exr");
+    CommandResult r = runIrad("render builtin:furnace --width 8 --height 8 --shadow-res 8 --target-error 0.05 --time 1 -o " + exr);
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_TRUE(contains(r.output, "replicates of 32 paths leave out roughly 0.028 of the light")) << r.output;
+    EXPECT_TRUE(contains(r.output, "replicates of 56 paths instead")) << r.output;
+    // Given, the replicate size is the user's.
+    r = runIrad("render builtin:furnace --width 8 --height 8 --shadow-res 8 --target-error 0.05 --time 1 "
+                "--replicate-paths 32 -o " + exr);
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_FALSE(contains(r.output, "instead")) << r.output;
+}
+
+// The sealed rooms' camera 0 stands in the room no light reaches: a black image, estimate 0.
+TEST(CliEstimate, ABlackImageEstimatesZero) {
+    CommandResult r = runIrad("render builtin:sealed-rooms --width 8 --height 8 --shadow-res 8 --paths 8 -o " +
+                              outputPath("estimate_black.exr"));
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_EQ(lastLine(r.output), "estimate: relRMSE_lit 0") << r.output;
+}
+
 TEST(CliEstimate, OptionsThatContradictAFixedNAreUsageErrors) {
     const std::string exr = outputPath("estimate_usage.exr");
     for (const char* bad : {"--paths 8 --time 5", "--paths 8 --target-error 0.1", "--time 0", "--time -1",

@@ -55,6 +55,16 @@ TEST(ReplicateStatistics, NoEstimateFromOneReplicate) {
     EXPECT_NEAR(*e, 0.5, 1e-6);
 }
 
+// A camera that sees no light (the sealed rooms' dark side) renders black replicates: the
+// estimate is 0, not an error.
+TEST(ReplicateStatistics, BlackReplicatesEstimateZero) {
+    ReplicateStatistics s;
+    for (int k = 0; k < 3; ++k) ASSERT_TRUE(s.add(constantImage(4, 4, 0.0f)).ok());
+    auto e = estimateRelRmseLit(s);
+    ASSERT_TRUE(e.ok()) << e.message();
+    EXPECT_EQ(*e, 0.0);
+}
+
 // The estimate is compare's relRMSE_lit of an image that is off by exactly the standard error:
 // one definition of the figure and of its lit set, not a copy.
 TEST(ReplicateStatistics, EstimateIsComparesFigureOfAnImageOffByTheStandardError) {
@@ -170,6 +180,26 @@ TEST(ReplicatedRender, FirstReplicateIsThePlainRenderOfItsSettings) {
     EXPECT_NE(ReplicatedRender::replicateSettings(s, 0).seed, ReplicatedRender::replicateSettings(s, 1).seed);
     s.sampler = SamplerKind::Random;
     EXPECT_EQ(ReplicatedRender::replicateSettings(s, 3).sampler, SamplerKind::Random);
+}
+
+// The walk of n paths makes the levels with floor(rho-bar^j n) >= 1: pathsForTruncation gives
+// the fewest paths whose missing series rho-bar^L is within a bound, checked against the
+// schedule a replicate really made (the furnace: rho = 0.8 exactly, every path continues).
+TEST(ReplicatedRender, PathsForTruncationBoundTheLevelsLeftOut) {
+    constexpr double kBound = 0.02;
+    const uint32_t paths = ReplicatedRender::pathsForTruncation(0.8, kBound);
+    for (uint32_t n : {paths, paths - 1}) {
+        RenderSettings s;
+        s.width = s.height = 8;
+        s.shadowResolution = 8;
+        s.paths = n;
+        auto r = sharedRenderer().beginReplicated(furnaceSphere(0.8f, 1.0f, 8), s);
+        ASSERT_TRUE(r.ok()) << r.message();
+        ASSERT_TRUE((*r)->addReplicate().ok());
+        EXPECT_NEAR((*r)->meanAlbedo(), 0.8, 1e-4);
+        if (n == paths) EXPECT_LE((*r)->truncatedLightFraction(), kBound) << n << " paths";
+        else EXPECT_GT((*r)->truncatedLightFraction(), kBound) << n << " paths";
+    }
 }
 
 }  // namespace

@@ -42,7 +42,8 @@ const char* kRenderUsage =
     "                      reaches --target-error or --time runs out, whichever comes first\n"
     "  --target-error E    progressive: stop once the estimated relRMSE_lit is <= E (default 0.1)\n"
     "  --time S            progressive: stop before a replicate would end past S seconds (default 30)\n"
-    "  --replicate-paths n progressive: light paths per replicate (default 32)\n"
+    "  --replicate-paths n progressive: light paths per replicate (default 32, raised where the\n"
+    "                      levels its walk leaves out would hold more than E/3 of the light)\n"
     "  --replicates K      fixed N: the error estimate's replicates, ceil(N / K) paths each, rendered\n"
     "                      after the image (default 8, at least 4)\n"
     "  --error-image F.png the per-pixel error estimate on irad compare's error-image ramp\n"
@@ -238,7 +239,7 @@ std::string parseRender(const std::vector<std::string>& args, RenderOptions& out
              out.timeGiven = true;
              return std::string();
          }},
-        {"--replicate-paths", [&](const std::string& v) { return integerOption("--replicate-paths", 1, 100000000, [&](long long x) { out.replicatePaths = uint32_t(x); }, v); }},
+        {"--replicate-paths", [&](const std::string& v) { return integerOption("--replicate-paths", 1, 100000000, [&](long long x) { out.replicatePaths = uint32_t(x); out.replicatePathsGiven = true; }, v); }},
         {"--replicates", [&](const std::string& v) { return integerOption("--replicates", 4, 4096, [&](long long x) { out.replicates = uint32_t(x); }, v); }},
         {"--error-image", [&](const std::string& v) { out.errorImage = v; return std::string(); }},
         {"--bench-csv", [&](const std::string& v) { out.benchCsv = v; return std::string(); }},

@@ -28,7 +28,10 @@ struct RenderOptions {
     double targetError = 0.1;  // --target-error E
     double timeBudget = 30;    // --time S, seconds
     bool targetErrorGiven = false, timeGiven = false;
-    uint32_t replicatePaths = 32;  // --replicate-paths n
+    // --replicate-paths n; not given, it is raised where the walk's truncation in replicates of
+    // n paths would exceed a third of the target (render_estimate.h).
+    uint32_t replicatePaths = 32;
+    bool replicatePathsGiven = false;
     // --replicates K: the replicates that estimate a fixed-N render's error, ceil(N / K) paths each.
     uint32_t replicates = 8;
     std::string errorImage;  // --error-image FILE.png: the per-pixel estimate (empty: none)

@@ -53,19 +53,44 @@ Result<EstimateReport> estimateFixedRender(Renderer& renderer, const Scene& scen
     return r;
 }
 
+// The replicates' first: with the default replicate size, larger replicates when the levels the
+// walk of n paths leaves out (a bias no replicate's spread shows) would hold more than a third of
+// the target error.
+Result<std::unique_ptr<ReplicatedRender>> beginReplicates(Renderer& renderer, const Scene& scene,
+                                                          const RenderOptions& opt, RenderSettings& s) {
+    s.paths = opt.replicatePaths;
+    auto replicated = renderer.beginReplicated(scene, s);
+    if (!replicated) return replicated.status();
+    if (Status st = (*replicated)->addReplicate(); !st) return st;
+    const double allowed = opt.targetError / 3;
+    const double truncated = (*replicated)->truncatedLightFraction();
+    if (opt.replicatePathsGiven || truncated <= allowed) return replicated;
+    const uint32_t paths = ReplicatedRender::pathsForTruncation((*replicated)->meanAlbedo(), allowed);
+    if (paths <= s.paths) return replicated;
+    std::fprintf(stderr,
+                 "progressive: replicates of %u paths leave out roughly %.2g of the light (rho-bar %.3g), more than a "
+                 "third of --target-error %g; replicates of %u paths instead\n",
+                 s.paths, truncated, (*replicated)->meanAlbedo(), opt.targetError, paths);
+    s.paths = paths;
+    replicated = renderer.beginReplicated(scene, s);
+    if (!replicated) return replicated.status();
+    if (Status st = (*replicated)->addReplicate(); !st) return st;
+    return replicated;
+}
+
 Result<ProgressiveResult> renderProgressive(Renderer& renderer, const Scene& scene, const RenderOptions& opt) {
     auto start = std::chrono::steady_clock::now();
     RenderSettings s = opt.settings;
-    s.paths = opt.replicatePaths;
-    auto replicated = renderer.beginReplicated(scene, s);
+    auto replicated = beginReplicates(renderer, scene, opt, s);
     if (!replicated) return replicated.status();
     ReplicatedRender& r = **replicated;
     ProgressBar bar;
     ProgressiveResult result;
     double estimate = 0;
     char phase[96];
-    while (true) {
-        if (Status st = r.addReplicate(); !st) return st;
+    for (bool first = true;; first = false) {
+        if (!first)
+            if (Status st = r.addReplicate(); !st) return st;
         const double elapsed = secondsSince(start);
         if (r.replicates() >= 2) {
             auto e = r.estimate();

@@ -37,7 +37,8 @@ Result<ErrorMetrics> compareVisibility(const Image& image, const Image& oracle);
 // The relRMSE_lit an estimate has when `standardError` is its per-pixel, per-channel RMS error
 // and `mean` stands in for the reference: the lit set and the denominator are compareImages'
 // taken from `mean`, and each pixel's squared error is standardError^2 (irad/estimate.h).
-// Fails as compareImages does.
+// Fails as compareImages does, except that a black mean is allowed (0 with no spread, else
+// +infinity).
 Result<double> relRmseLitOfStandardError(const Image& mean, const Image& standardError);
 
 // False-colour map of e = mean over RGB of |x - r| / (r + 0.1 rbar) per pixel, A = 1, for

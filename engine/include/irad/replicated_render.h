@@ -38,6 +38,15 @@ public:
     double lastReplicateSeconds() const;
     // Times and VPL and path counts summed over the replicates; the log is the first replicate's.
     const RenderStats& stats() const;
+    // rho-bar of the scene, as the walk uses it (0 before the first replicate).
+    double meanAlbedo() const;
+    // Roughly the fraction of the light in the levels no replicate makes: Keller's schedule
+    // stops at the last level with floor(rho-bar^j n) >= 1, so with L levels made the series
+    // rho-bar^L, rho-bar^(L+1), ... is missing from every replicate, a bias that their spread
+    // cannot show (0 before the first replicate).
+    double truncatedLightFraction() const;
+    // The fewest paths per replicate whose truncated fraction rho-bar^L is at most `fraction`.
+    static uint32_t pathsForTruncation(double meanAlbedo, double fraction);
     // The settings replicate k renders with: the sampler made randomisable and the k-th seed.
     static RenderSettings replicateSettings(const RenderSettings& settings, uint32_t k);
 

@@ -200,8 +200,9 @@ Result<ErrorMetrics> compareVisibility(const Image& image, const Image& oracle) 
 }
 
 Result<double> relRmseLitOfStandardError(const Image& mean, const Image& standardError) {
+    // A black mean (a camera in a room no light reaches) is not an error: with no spread either
+    // the estimate is 0, as compareImages' relRmseLit is where the lit set has no energy.
     if (Status s = checkComparable(standardError, mean); !s) return s;
-    if (!(meanColour(mean) > 0)) return Status::failure("the mean image has no energy");
     const std::vector<uint8_t> inLitSet = litMask(mean, litThreshold(mean), false);
     ErrorSums lit;
     for (uint32_t y = 0; y < mean.height; ++y)

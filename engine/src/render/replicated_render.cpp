@@ -1,10 +1,13 @@
 // Independently scrambled replicates of a render, one RenderSession each (irad/replicated_render.h).
 #include "irad/replicated_render.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <new>
 
 #include "irad/session.h"
+#include "lights/vpl_schedule.h"
 #include "render/render_session_impl.h"
 #include "render/replicated_render_on.h"
 #include "sampling/point_set.h"
@@ -28,6 +31,8 @@ struct ReplicatedRender::Impl {
     RenderStats stats;
     uint64_t jittersUsed = 0;  // Halton jitter points taken by the replicates so far
     double lastSeconds = 0;
+    double meanAlbedo = 0;
+    int levels = 0;  // the first replicate's
 };
 
 RenderSettings ReplicatedRender::replicateSettings(const RenderSettings& settings, uint32_t k) {
@@ -63,7 +68,11 @@ Status ReplicatedRender::addReplicate(const ProgressCallback& progress) {
     if (Status st = m.statistics.add(*image); !st) return st;
     m.jittersUsed += session->passes;
     const RenderStats& r = session->stats;
-    if (m.statistics.count() == 1) m.stats.log = r.log;
+    if (m.statistics.count() == 1) {
+        m.stats.log = r.log;
+        m.meanAlbedo = std::min(session->geometry->meanAlbedo(), kMaxMeanAlbedo);
+        m.levels = r.levels;
+    }
     m.stats.walkSeconds += r.walkSeconds;
     m.stats.shadowSeconds += r.shadowSeconds;
     m.stats.shadingSeconds += r.shadingSeconds;
@@ -78,6 +87,22 @@ Status ReplicatedRender::addReplicate(const ProgressCallback& progress) {
 }
 
 uint32_t ReplicatedRender::replicates() const { return impl_->statistics.count(); }
+double ReplicatedRender::meanAlbedo() const { return impl_->meanAlbedo; }
+
+double ReplicatedRender::truncatedLightFraction() const {
+    if (impl_->statistics.count() == 0) return 0;
+    return std::pow(impl_->meanAlbedo, double(impl_->levels));
+}
+
+uint32_t ReplicatedRender::pathsForTruncation(double meanAlbedo, double fraction) {
+    if (!(meanAlbedo > 0) || !(fraction > 0) || fraction >= 1) return 1;
+    const double rho = std::min(meanAlbedo, kMaxMeanAlbedo);
+    // L levels are made while floor(rho^j n) >= 1, j = 0 .. L - 1, i.e. n >= rho^-(L-1); the
+    // fraction left out, rho^L, is at most `fraction` from L = ceil(log fraction / log rho).
+    const double levels = std::ceil(std::log(fraction) / std::log(rho));
+    const double paths = std::ceil(std::pow(rho, -(levels - 1)) * (1 + 1e-9));
+    return uint32_t(std::min(paths, 1e8));
+}
 const ReplicateStatistics& ReplicatedRender::statistics() const { return impl_->statistics; }
 double ReplicatedRender::lastReplicateSeconds() const { return impl_->lastSeconds; }
 const RenderStats& ReplicatedRender::stats() const { return impl_->stats; }
