@@ -18,8 +18,8 @@
 namespace irad {
 
 // Per-pixel running mean and sum of squared deviations of the replicates' RGBA (Welford's
-// update, in double: a replicate's pixel may differ from the mean by less than float's
-// resolution of the sum).
+// update, which never subtracts two large sums, computed in double and stored in float: two
+// float images, so that an 8192^2 render's statistics take 2 GiB, not 4).
 class ReplicateStatistics {
 public:
     // Fails when the replicate's size differs from the first one's.
@@ -33,7 +33,7 @@ public:
 
 private:
     uint32_t width_ = 0, height_ = 0, count_ = 0;
-    std::vector<double> mean_, squaredDeviations_;
+    std::vector<float> mean_, squaredDeviations_;
 };
 
 // The estimated relRMSE_lit of the replicates' mean: compare's relRMSE_lit with the mean in

@@ -15,8 +15,8 @@ Status ReplicateStatistics::add(const Image& replicate) {
     if (count_ == 0) {
         width_ = replicate.width;
         height_ = replicate.height;
-        mean_.assign(values, 0.0);
-        squaredDeviations_.assign(values, 0.0);
+        mean_.assign(values, 0.0f);
+        squaredDeviations_.assign(values, 0.0f);
     } else if (replicate.width != width_ || replicate.height != height_) {
         return Status::failure("replicate statistics: a replicate of " + std::to_string(replicate.width) + "x" +
                                std::to_string(replicate.height) + " among replicates of " + std::to_string(width_) +
@@ -28,16 +28,17 @@ Status ReplicateStatistics::add(const Image& replicate) {
     const double inverseCount = 1.0 / double(count_);
     for (size_t i = 0; i < values; ++i) {
         const double x = replicate.rgba[i];
-        const double delta = x - mean_[i];
-        mean_[i] += delta * inverseCount;
-        squaredDeviations_[i] += delta * (x - mean_[i]);
+        const double delta = x - double(mean_[i]);
+        const double mean = double(mean_[i]) + delta * inverseCount;
+        mean_[i] = float(mean);
+        squaredDeviations_[i] = float(double(squaredDeviations_[i]) + delta * (x - mean));
     }
     return {};
 }
 
 Image ReplicateStatistics::mean() const {
     Image image(width_, height_);
-    for (size_t i = 0; i < mean_.size(); ++i) image.rgba[i] = float(mean_[i]);
+    image.rgba = mean_;
     return image;
 }
 
@@ -47,7 +48,8 @@ Image ReplicateStatistics::standardError() const {
     // s^2 / K = sum of squared deviations / ((K - 1) K).
     const double scale = 1.0 / (double(count_ - 1) * double(count_));
     for (size_t p = 0; p < mean_.size() / 4; ++p) {
-        for (int c = 0; c < 3; ++c) image.rgba[p * 4 + c] = float(std::sqrt(squaredDeviations_[p * 4 + c] * scale));
+        for (int c = 0; c < 3; ++c)
+            image.rgba[p * 4 + c] = float(std::sqrt(double(squaredDeviations_[p * 4 + c]) * scale));
         image.rgba[p * 4 + 3] = 1.0f;
     }
     return image;
