@@ -41,7 +41,7 @@ const char* kRenderUsage =
     "                      progressive: scrambled replicates are added until irad's own error estimate\n"
     "                      reaches --target-error or --time runs out, whichever comes first\n"
     "  --target-error E    progressive: stop once the estimated relRMSE_lit is <= E (default 0.1)\n"
-    "  --time S            progressive: stop before a replicate would end past S seconds (default 30)\n"
+    "  --time S            progressive: stop before a replicate would end past S seconds (default 60)\n"
     "  --replicate-paths n progressive: light paths per replicate (default 32, raised where the\n"
     "                      levels its walk leaves out would hold more than E/3 of the light)\n"
     "  --replicates K      fixed N: the error estimate's replicates, ceil(N / K) paths each, rendered\n"

@@ -26,7 +26,7 @@ struct RenderOptions {
     // estimate is at most targetError or the time budget is spent (render_estimate.h).
     bool progressive = true;
     double targetError = 0.1;  // --target-error E
-    double timeBudget = 30;    // --time S, seconds
+    double timeBudget = 60;    // --time S, seconds
     bool targetErrorGiven = false, timeGiven = false;
     // --replicate-paths n; not given, it is raised where the walk's truncation in replicates of
     // n paths would exceed a third of the target (render_estimate.h).

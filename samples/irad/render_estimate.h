@@ -46,7 +46,7 @@ struct ProgressiveResult {
 // at most opt.targetError or the next replicate would end past opt.timeBudget seconds.
 Result<ProgressiveResult> renderProgressive(Renderer& renderer, const Scene& scene, const RenderOptions& opt);
 
-// "stopped at the target error 0.1: ..." / "stopped by the time budget 30 s: ...", one line.
+// "progressive: reached the target error (...): ..." or "... stopped by the time budget (...): ...", one line.
 std::string describeStop(const ProgressiveResult& result, const RenderOptions& opt);
 
 // The header numbers irad render stores with the image.
