@@ -9,7 +9,7 @@ A file in one folder may include headers of its own folder and of the folders be
 above it (so no two folders include each other). The reference path tracer sits below the walk
 and the GPU, so that a hash of it and the folders below it (engine/CMakeLists.txt) keys the
 reference cache without a hand-kept list of files. The public headers (engine/include/irad/)
-include only public headers. Outside engine/, tests/ and shaders/ (the engine's GLSL), no file includes a header of
+include only public headers. Every failure the engine reports carries an ErrorCode. Outside engine/, tests/ and shaders/ (the engine's GLSL), no file includes a header of
 engine/src/ and no CMakeLists.txt names engine/src: programs use the public API alone.
 
 Usage: check_layers.py REPOSITORY_ROOT. Prints each violation and exits 1 if there is any.
@@ -53,6 +53,10 @@ def check_engine(repo, problems):
             target = header.split("/")[0]
             if target != own and target in RANK and own in RANK and RANK[target] > RANK[own]:
                 problems.append(f"engine/src/{rel}:{number}: {own}/ includes {header}, a layer above it")
+        with open(path, encoding="utf-8", errors="replace") as f:
+            for number, line in enumerate(f, 1):
+                if re.search(r"Status::failure\((?!ErrorCode::)", line):
+                    problems.append(f"engine/src/{rel}:{number}: a failure without an ErrorCode (irad/result.h)")
     public = os.path.join(repo, "engine", "include")
     for path in sources_under(public):
         for number, header in includes(path):
@@ -91,7 +95,7 @@ def main():
     for p in problems:
         print(p)
     if problems:
-        print(f"{len(problems)} layering violation(s)")
+        print(f"{len(problems)} violation(s) of the engine's structure")
         return 1
     print("layers: every include goes downward; nothing outside engine/ and tests/ reads engine/src")
     return 0
