@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <dirent.h>
 #include <set>
 #include <string>
 #include <sys/stat.h>
@@ -14,35 +13,14 @@
 #include "test_support.h"
 
 using irad::test::CommandResult;
+using irad::test::filesIn;
+using irad::test::freshDirectory;
 using irad::test::iradBinary;
 using irad::test::outputPath;
 using irad::test::runCommand;
+using irad::test::runIrad;
 
 namespace {
-
-CommandResult runIrad(const std::string& args) { return runCommand(iradBinary() + " " + args); }
-
-// An empty directory under the test output for one test's files.
-std::string freshDirectory(const std::string& name) {
-    std::string dir = outputPath(name);
-    mkdir(dir.c_str(), 0755);
-    if (DIR* d = opendir(dir.c_str())) {
-        while (dirent* e = readdir(d))
-            if (e->d_name[0] != '.') std::remove((dir + "/" + e->d_name).c_str());
-        closedir(d);
-    }
-    return dir;
-}
-
-std::set<std::string> filesIn(const std::string& dir) {
-    std::set<std::string> names;
-    if (DIR* d = opendir(dir.c_str())) {
-        while (dirent* e = readdir(d))
-            if (e->d_name[0] != '.') names.insert(e->d_name);
-        closedir(d);
-    }
-    return names;
-}
 
 irad::Image readOrFail(const std::string& path) {
     auto image = irad::readExr(path);

@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <dirent.h>
 #include <set>
 #include <string>
 #include <sys/stat.h>
@@ -17,6 +16,8 @@
 using irad::test::CommandResult;
 using irad::test::contains;
 using irad::test::fileExists;
+using irad::test::filesIn;
+using irad::test::freshDirectory;
 using irad::test::lastLine;
 using irad::test::outputPath;
 using irad::test::runIrad;
@@ -24,31 +25,6 @@ using irad::test::runIrad;
 namespace {
 
 const std::string kArgs = "builtin:cornell-box --width 40 --height 32 --paths 64 --shadow-res 16 --batch 8";
-
-// An empty directory under the test output for one test's files.
-std::string freshDirectory(const std::string& name) {
-    const std::string dir = outputPath(name);
-    mkdir(dir.c_str(), 0755);
-    if (DIR* d = opendir(dir.c_str())) {
-        while (dirent* e = readdir(d))
-            if (e->d_name[0] != '.') {
-                const std::string path = dir + "/" + e->d_name;
-                if (std::remove(path.c_str()) != 0) rmdir(path.c_str());
-            }
-        closedir(d);
-    }
-    return dir;
-}
-
-std::set<std::string> filesIn(const std::string& dir) {
-    std::set<std::string> names;
-    if (DIR* d = opendir(dir.c_str())) {
-        while (dirent* e = readdir(d))
-            if (e->d_name[0] != '.') names.insert(e->d_name);
-        closedir(d);
-    }
-    return names;
-}
 
 void renderParts(const std::string& args, const std::string& dir, int shards, const std::string& stem = "part") {
     for (int k = 0; k < shards; ++k) {

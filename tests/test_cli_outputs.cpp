@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <dirent.h>
 #include <fstream>
 #include <set>
 #include <string>
@@ -18,6 +17,8 @@
 using irad::test::CommandResult;
 using irad::test::contains;
 using irad::test::fileExists;
+using irad::test::filesIn;
+using irad::test::freshDirectory;
 using irad::test::iradBinary;
 using irad::test::kQuickRender;
 using irad::test::outputPath;
@@ -25,28 +26,6 @@ using irad::test::runCommand;
 using irad::test::runIrad;
 
 namespace {
-
-// An empty directory under the test output for one test's files (links and files removed).
-std::string freshDirectory(const std::string& name) {
-    std::string dir = outputPath(name);
-    mkdir(dir.c_str(), 0755);
-    if (DIR* d = opendir(dir.c_str())) {
-        while (dirent* e = readdir(d))
-            if (e->d_name[0] != '.') unlink((dir + "/" + e->d_name).c_str());
-        closedir(d);
-    }
-    return dir;
-}
-
-std::set<std::string> filesIn(const std::string& dir) {
-    std::set<std::string> names;
-    if (DIR* d = opendir(dir.c_str())) {
-        while (dirent* e = readdir(d))
-            if (e->d_name[0] != '.') names.insert(e->d_name);
-        closedir(d);
-    }
-    return names;
-}
 
 bool isSymlink(const std::string& path) {
     struct stat st;

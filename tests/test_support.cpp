@@ -3,7 +3,9 @@
 #include <array>
 #include <cstdio>
 #include <cstdlib>
+#include <dirent.h>
 #include <sys/stat.h>
+#include <unistd.h>
 #include <sys/wait.h>
 
 namespace irad::test {
@@ -47,6 +49,30 @@ std::string lastLine(const std::string& text) {
     while (!t.empty() && t.back() == '\n') t.pop_back();
     size_t nl = t.rfind('\n');
     return nl == std::string::npos ? t : t.substr(nl + 1);
+}
+
+std::string freshDirectory(const std::string& name) {
+    const std::string dir = outputPath(name);
+    mkdir(dir.c_str(), 0755);
+    if (DIR* d = opendir(dir.c_str())) {
+        while (dirent* e = readdir(d))
+            if (e->d_name[0] != '.') {
+                const std::string path = dir + "/" + e->d_name;
+                if (std::remove(path.c_str()) != 0) rmdir(path.c_str());
+            }
+        closedir(d);
+    }
+    return dir;
+}
+
+std::set<std::string> filesIn(const std::string& dir) {
+    std::set<std::string> names;
+    if (DIR* d = opendir(dir.c_str())) {
+        while (dirent* e = readdir(d))
+            if (e->d_name[0] != '.') names.insert(e->d_name);
+        closedir(d);
+    }
+    return names;
 }
 
 }  // namespace irad::test

@@ -1,6 +1,7 @@
 // Paths and helpers shared by the tests; CTest sets the environment (tests/CMakeLists.txt).
 #pragma once
 
+#include <set>
 #include <string>
 
 namespace irad::test {
@@ -22,6 +23,11 @@ CommandResult runIrad(const std::string& args);
 inline constexpr const char* kQuickRender = "--width 24 --height 24 --paths 16 --shadow-res 16";
 
 bool fileExists(const std::string& path);
+// An empty directory under the build's tests/output for one test's files: what an earlier run
+// left there (files, links, empty folders) is removed.
+std::string freshDirectory(const std::string& name);
+// The names in a directory, "." and ".." and hidden files left out.
+std::set<std::string> filesIn(const std::string& dir);
 inline bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 // The last line of a command's output, without its newline.
 std::string lastLine(const std::string& text);
