@@ -18,28 +18,6 @@
 #include "scene/scene_building.h"
 
 namespace irad {
-namespace {
-
-// An axis-aligned rectangle on the plane `axis` = `at`, spanning [lo, hi] in the two other
-// axes (in x, y, z order), wound counter-clockwise as seen from the side `facing` points to.
-void addRect(Primitive& prim, int axis, float at, glm::vec2 lo, glm::vec2 hi, float facing) {
-    int a = (axis + 1) % 3, b = (axis + 2) % 3;
-    if (a > b) std::swap(a, b);
-    auto corner = [&](float u, float v) {
-        glm::vec3 p(0);
-        p[axis] = at;
-        p[a] = u;
-        p[b] = v;
-        return p;
-    };
-    Quad q{corner(lo.x, lo.y), corner(hi.x, lo.y), corner(hi.x, hi.y), corner(lo.x, hi.y)};
-    glm::vec3 n(0);
-    n[axis] = facing;
-    if (glm::dot(glm::cross(q[1] - q[0], q[2] - q[0]), n) < 0) std::swap(q[1], q[3]);
-    appendQuad(prim, q, n);
-}
-
-}  // namespace
 
 Scene doorScene() {
     Scene scene;

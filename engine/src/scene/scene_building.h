@@ -1,8 +1,10 @@
-// Small pieces the built-in scenes (cornell_box.cpp, door_scene.cpp) are assembled from.
+// Small pieces the built-in scenes (cornell_box.cpp, door_scene.cpp, sealed_rooms.cpp, ...) are
+// assembled from.
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <utility>
 #include <glm/glm.hpp>
 
 #include "irad/scene.h"
@@ -31,6 +33,25 @@ inline void appendQuad(Primitive& prim, const Quad& q, glm::vec3 n) {
         prim.normals.push_back(toVec3(n));
     }
     for (uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) prim.indices.push_back(base + i);
+}
+
+// Appends the axis-aligned rectangle on the plane `axis` = `at`, spanning [lo, hi] in the two
+// other axes (in x, y, z order), wound counter-clockwise as seen from the side `facing` points to.
+inline void addRect(Primitive& prim, int axis, float at, glm::vec2 lo, glm::vec2 hi, float facing) {
+    int a = (axis + 1) % 3, b = (axis + 2) % 3;
+    if (a > b) std::swap(a, b);
+    auto corner = [&](float u, float v) {
+        glm::vec3 p(0);
+        p[axis] = at;
+        p[a] = u;
+        p[b] = v;
+        return p;
+    };
+    Quad q{corner(lo.x, lo.y), corner(hi.x, lo.y), corner(hi.x, hi.y), corner(lo.x, hi.y)};
+    glm::vec3 n(0);
+    n[axis] = facing;
+    if (glm::dot(glm::cross(q[1] - q[0], q[2] - q[0]), n) < 0) std::swap(q[1], q[3]);
+    appendQuad(prim, q, n);
 }
 
 // The Cornell box without its two blocks: walls, floor, ceiling, light and camera (cornell_box.cpp),
