@@ -15,18 +15,12 @@
 using irad::test::CommandResult;
 using irad::test::filesIn;
 using irad::test::freshDirectory;
-using irad::test::iradBinary;
 using irad::test::outputPath;
+using irad::test::readOrFail;
 using irad::test::runCommand;
 using irad::test::runIrad;
 
 namespace {
-
-irad::Image readOrFail(const std::string& path) {
-    auto image = irad::readExr(path);
-    EXPECT_TRUE(image.ok()) << image.message();
-    return image.ok() ? *image : irad::Image();
-}
 
 double relRmseLit(const std::string& image, const std::string& reference) {
     auto e = irad::compareImages(readOrFail(image), readOrFail(reference));

@@ -16,15 +16,10 @@ using irad::test::CommandResult;
 using irad::test::contains;
 using irad::test::dataPath;
 using irad::test::outputPath;
+using irad::test::readOrFail;
 using irad::test::runIrad;
 
 namespace {
-
-irad::Image readOrFail(const std::string& path) {
-    auto image = irad::readExr(path);
-    EXPECT_TRUE(image.ok()) << image.message();
-    return image.ok() ? *image : irad::Image();
-}
 
 // The floor's covered width in the top and the bottom row of the band of wholly covered rows
 // around the image's middle (the rows across its far and near edges are only partly covered;

@@ -1,5 +1,7 @@
 #include "test_support.h"
 
+#include <gtest/gtest.h>
+
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -73,6 +75,12 @@ std::set<std::string> filesIn(const std::string& dir) {
         closedir(d);
     }
     return names;
+}
+
+Image readOrFail(const std::string& path) {
+    auto image = readExr(path);
+    EXPECT_TRUE(image.ok()) << image.message();
+    return image.ok() ? *image : Image();
 }
 
 }  // namespace irad::test

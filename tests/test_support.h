@@ -4,6 +4,8 @@
 #include <set>
 #include <string>
 
+#include "irad/image.h"
+
 namespace irad::test {
 
 std::string dataPath(const std::string& relative);    // under tests/
@@ -28,6 +30,8 @@ bool fileExists(const std::string& path);
 std::string freshDirectory(const std::string& name);
 // The names in a directory, "." and ".." and hidden files left out.
 std::set<std::string> filesIn(const std::string& dir);
+// The EXR at path; a failed read fails the test (and gives an empty image).
+Image readOrFail(const std::string& path);
 inline bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 // The last line of a command's output, without its newline.
 std::string lastLine(const std::string& text);
