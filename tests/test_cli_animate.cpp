@@ -179,7 +179,7 @@ TEST(CliAnimate, BadValuesAreClearErrors) {
     expectFailure("--clamp -1", {"--clamp"}, 2);
     expectFailure("--sampler hammersley", {"hammersley", "sequence"}, 2);
     expectFailure("--sampler sobol", {"sobol"}, 2);
-    expectFailure("--paths 16", {"unknown option '--paths'"}, 2);
+    expectFailure("--paths 16", {"not expected: --paths"}, 2);
     expectFailure("--frame-range 4:4", {"--frame-range", "'4:4'"}, 2);
     expectFailure("--frame-range 5:2", {"--frame-range", "'5:2'"}, 2);
     expectFailure("--frame-range 3", {"--frame-range", "'3'"}, 2);
@@ -187,8 +187,8 @@ TEST(CliAnimate, BadValuesAreClearErrors) {
     expectFailure("--frames 10 --frame-range 8:11", {"--frame-range 8:11", "--frames 10"}, 2);
     CommandResult noValue = runIrad("animate -o " + dir + "/e_%d.exr --frames");
     EXPECT_EQ(noValue.exitCode, 2);
-    EXPECT_EQ(noValue.output.rfind("irad: --frames needs a value\n", 0), 0u) << noValue.output;
-    expectFailure("builtin:cornell-box builtin:furnace", {"one scene"}, 2);
+    EXPECT_EQ(noValue.output.rfind("irad: --frames: 1 required F missing\n", 0), 0u) << noValue.output;
+    expectFailure("builtin:cornell-box builtin:furnace", {"not expected: builtin:furnace"}, 2);
     CommandResult noOutput = runIrad("animate builtin:cornell-box");
     EXPECT_EQ(noOutput.exitCode, 2);
     EXPECT_NE(noOutput.output.find("animate needs -o"), std::string::npos) << noOutput.output;

@@ -148,9 +148,9 @@ TEST(CliMerge, UsageErrors) {
         {"render --shard 0/2", "--shard needs -o"},
         {"render --shard 0/2 -o " + dir + "/x.exr --png " + dir + "/x.png", "give --png to 'irad merge'"},
         {"render --shard 0/2 -o " + dir + "/x.exr --compensate 4", "--compensate"},
-        {"merge -o " + dir + "/x.exr", "merge needs the parts"},
-        {"merge " + dir + "/a.exr", "merge needs -o"},
-        {"merge " + dir + "/a.exr -o " + dir + "/x.exr --bogus", "unknown option '--bogus'"},
+        {"merge -o " + dir + "/x.exr", "PART is required"},
+        {"merge " + dir + "/a.exr", "--output is required"},
+        {"merge " + dir + "/a.exr -o " + dir + "/x.exr --bogus", "not expected: --bogus"},
     };
     for (const Case& c : cases) {
         CommandResult r = runIrad(c.args);

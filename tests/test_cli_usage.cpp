@@ -44,7 +44,7 @@ TEST(CliUsage, OptionsTakeAttachedValuesAndDoubleDashEndsThem) {
     EXPECT_TRUE(contains(bad.output, "--width expects an integer in 1..16384, got '0'")) << bad.output;
     CommandResult flag = runIrad("render --validation=1 -o " + out);
     EXPECT_EQ(flag.exitCode, 2) << flag.output;
-    EXPECT_TRUE(contains(flag.output, "--validation takes no value")) << flag.output;
+    EXPECT_TRUE(contains(flag.output, "validation was given a disallowed flag override")) << flag.output;
     // After "--" an argument that looks like an option is the scene.
     CommandResult scene = runIrad(std::string("render ") + kQuickRender + " -o " + out + " -- -scene.gltf");
     EXPECT_EQ(scene.exitCode, 1) << scene.output;
@@ -64,9 +64,9 @@ void expectShortUsageError(const std::string& args, const std::string& reason, c
 }
 
 TEST(CliUsage, AUsageErrorIsOneLineAndAPointerToTheHelp) {
-    expectShortUsageError("render --frobnicate", "unknown option '--frobnicate'", "render");
+    expectShortUsageError("render --frobnicate", "The following argument was not expected: --frobnicate", "render");
     expectShortUsageError("reference --spp 0 -o x.exr", "--spp expects an integer in 1..16777216, got '0'", "reference");
-    expectShortUsageError("compare a.exr", "compare needs IMAGE.exr and REFERENCE.exr", "compare");
+    expectShortUsageError("compare a.exr", "REFERENCE is required", "compare");
     expectShortUsageError("bench --repeat 0", "--repeat expects an integer in 1..100, got '0'", "bench");
     expectShortUsageError("animate --frames 0 -o f_%d.exr", "--frames expects an integer in 1..1000000, got '0'",
                           "animate");

@@ -7,8 +7,8 @@
 #include <cstring>
 #include <set>
 
-#include "arg_parsing.h"
 #include "cli_args.h"
+#include "command_line.h"
 #include "irad/image.h"
 #include "irad/renderer.h"
 #include "output_files.h"
@@ -17,64 +17,17 @@
 
 namespace irad::cli {
 
-const char* kAnimateUsage =
-    "usage: irad animate [SCENE] -o OUT_%04d.exr [options]\n"
-    "  Renders frame k = 0 .. F-1 of the scene at time start + k / fps with Keller's dynamic\n"
-    "  instant radiosity: each frame re-traces one generation of M light paths (every path makes\n"
-    "  l_max reflections, l_max = ceil(-log N / log rho-bar), N = M H) and shows the mean of the\n"
-    "  last H frames, so no light path is more than H - 1 frames old.\n"
-    "  SCENE               .gltf/.glb file (its glTF animation), builtin:animated-cornell-box (a 4 s\n"
-    "                      animation), or a static one: builtin:cornell-box (default), builtin:furnace,\n"
-    "                      builtin:point-light-sphere\n"
-    "  -o, --output PATTERN  OpenEXR frames, a .exr name; one printf integer conversion (%d, %04d) takes\n"
-    "                      the frame number\n"
-    "  --png PATTERN       sRGB previews beside them, same kind of pattern, a .png name; every frame's\n"
-    "                      files are checked before the first frame: none may be another's\n"
-    "  --exposure E        preview exposure in stops (default 0)\n"
-    "  --frames F          frames to render (default 48)\n"
-    "  --fps R             frames per second of scene time (default 24)\n"
-    "  --start T           scene time of the first frame, seconds >= 0 (default 0)\n"
-    "  --frame-range a:b   write only frames a .. b-1 (0 <= a < b <= F), each as the whole run shows\n"
-    "                      it: rendering starts H - 1 frames before a to fill the history (for\n"
-    "                      splitting an animation over jobs; docs/cluster.md)\n"
-    "  --paths-per-frame M light paths re-traced each frame (default 16)\n"
-    "  --history H         frames superposed; 0: l_max (default 0)\n"
-    "  --width W --height H  image size (default 512 x 512)\n"
-    "  --sampler S         halton | scrambled | random (default halton; hammersley is a point set,\n"
-    "                      not a sequence, and cannot be continued frame after frame)\n"
-    "  --seed S --max-bounces B --clamp C --shadow-res R --camera K --batch K  as for 'irad render'\n"
-    "  --environment FILE --environment-strength S  as for 'irad render'\n"
-    "  --validation        enable the Vulkan validation layer (also IRAD_VALIDATION=1)\n"
-    "  Prints one line per frame (time, VPLs replaced / dropped / in history, instances moved,\n"
-    "  the frame's wall time and the time left), then the mean time per frame, l_max, H and M.\n";
-
 namespace {
 
-// The options animate hands to parseRender unchanged (each takes one value).
-const std::set<std::string> kRenderOptions = {"--width", "--height",     "--sampler", "--seed",  "--max-bounces",
-                                              "--clamp", "--shadow-res", "--camera",  "--batch",
-                                              "--environment", "--environment-strength"};
-
-std::string positiveNumber(const char* name, float& to, bool zeroAllowed, const std::string& value) {
-    float v;
-    if (!parseFloat(value, v) || v < 0 || (!zeroAllowed && v == 0))
-        return std::string(name) + " expects a number " + (zeroAllowed ? ">= 0" : "> 0") + ", got '" + value + "'";
-    to = v;
-    return {};
-}
-
 // "a:b" with 0 <= a < b.
-std::string parseFrameRange(const std::string& value, AnimateOptions& out) {
-    const std::string what = "--frame-range expects a:b with 0 <= a < b (frames a .. b-1), got '" + value + "'";
+bool readFrameRange(const std::string& value, uint32_t& first, uint32_t& end) {
     const size_t colon = value.find(':');
-    if (colon == std::string::npos) return what;
-    long long a, b;
-    if (!parseInteger(value.substr(0, colon), 0, 1000000, a) || !parseInteger(value.substr(colon + 1), 1, 1000000, b) ||
-        a >= b)
-        return what;
-    out.firstFrame = uint32_t(a);
-    out.endFrame = uint32_t(b);
-    return {};
+    if (colon == std::string::npos) return false;
+    std::string a = value.substr(0, colon), b = value.substr(colon + 1);
+    if (!integerIn(0, 1000000)(a).empty() || !integerIn(1, 1000000)(b).empty()) return false;
+    first = uint32_t(std::stoul(a));
+    end = uint32_t(std::stoul(b));
+    return first < end;
 }
 
 std::string checkPattern(const char* option, const std::string& pattern) {
@@ -117,40 +70,64 @@ double secondsFrom(std::chrono::steady_clock::time_point t) {
 
 }  // namespace
 
-std::string parseAnimate(const std::vector<std::string>& args, AnimateOptions& out, bool& help) {
+CLI::App* addAnimateCommand(CLI::App& app, AnimateOptions& out) {
     DynamicSettings& d = out.settings;
-    std::vector<std::string> renderArgs;
-    std::map<std::string, Handler> options{
-        {"-o", [&](const std::string& v) { out.output = v; return std::string(); }},
-        {"--output", [&](const std::string& v) { out.output = v; return std::string(); }},
-        {"--png", [&](const std::string& v) { out.png = v; return std::string(); }},
-        {"--exposure", [&](const std::string& v) {
-             return parseFloat(v, out.exposure) ? std::string() : "--exposure expects a number, got '" + v + "'";
-         }},
-        {"--frames", [&](const std::string& v) { return integerOption("--frames", 1, 1000000, [&](long long x) { out.frames = uint32_t(x); }, v); }},
-        {"--fps", [&](const std::string& v) { return positiveNumber("--fps", out.fps, false, v); }},
-        {"--start", [&](const std::string& v) { return positiveNumber("--start", out.start, true, v); }},
-        {"--paths-per-frame", [&](const std::string& v) { return integerOption("--paths-per-frame", 1, 10000000, [&](long long x) { d.pathsPerFrame = uint32_t(x); }, v); }},
-        {"--history", [&](const std::string& v) { return integerOption("--history", 0, 100000, [&](long long x) { d.framesOfHistory = uint32_t(x); }, v); }},
-        {"--frame-range", [&](const std::string& v) { return parseFrameRange(v, out); }},
-    };
-    for (const std::string& name : kRenderOptions)
-        options[name] = [&renderArgs, name](const std::string& v) {
-            renderArgs.insert(renderArgs.end(), {name, v});
-            return std::string();
-        };
-    std::map<std::string, std::function<void()>> flags{{"--validation", [&] { out.validation = true; }}};
-    std::vector<std::string> positionals;
-    if (std::string e = walkArgs(args, options, flags, positionals, help); !e.empty() || help) return e;
-    RenderOptions render;
-    bool renderHelp = false;
-    if (std::string e = parseRender(renderArgs, render, renderHelp); !e.empty()) return e;
-    d.render = render.settings;
-    out.environment = render.environment;
-    if (d.render.sampler == SamplerKind::Hammersley)
+    CLI::App* c = addCommand(app, "animate", "frames of an animated scene over time (Keller's dynamic instant radiosity)");
+    c->add_option("SCENE", out.scene,
+                  ".gltf/.glb file (its glTF animation), builtin:animated-cornell-box (a 4 s\n"
+                  "animation), or a static one: builtin:cornell-box (default), builtin:furnace,\n"
+                  "builtin:point-light-sphere")->type_name("");
+    c->add_option("-o,--output", out.output,
+                  "OpenEXR frames, a .exr name; one printf integer conversion (%d, %04d)\n"
+                  "takes the frame number")
+        ->type_name("PATTERN");
+    c->add_option("--png", out.png,
+                  "sRGB previews beside them, same kind of pattern, a .png name; every\n"
+                  "frame's files are checked before the first frame: none may be another's")
+        ->type_name("PATTERN");
+    c->add_option("--exposure", out.exposure, "preview exposure in stops")->type_name("E")->check(finiteNumber())
+        ->capture_default_str();
+    c->add_option("--frames", out.frames, "frames to render")->type_name("F")->check(integerIn(1, 1000000))
+        ->capture_default_str();
+    c->add_option("--fps", out.fps, "frames per second of scene time")->type_name("R")->check(numberAbove(0))
+        ->capture_default_str();
+    c->add_option("--start", out.start, "scene time of the first frame, seconds")->type_name("T")
+        ->check(numberAtLeast(0))->capture_default_str();
+    c->add_option_function<std::string>(
+         "--frame-range", [&out](const std::string& v) { readFrameRange(v, out.firstFrame, out.endFrame); },
+         "write only frames a .. b-1 (0 <= a < b <= F), each as the whole run shows\n"
+         "it: rendering starts H - 1 frames before a to fill the history (for\n"
+         "splitting an animation over jobs; docs/cluster.md)")
+        ->type_name("a:b")
+        ->check(satisfying(
+            [](const std::string& v) {
+                uint32_t a, b;
+                return readFrameRange(v, a, b);
+            },
+            "a:b with 0 <= a < b (frames a .. b-1)"));
+    c->add_option("--paths-per-frame", d.pathsPerFrame, "light paths re-traced each frame (M)")->type_name("M")
+        ->check(integerIn(1, 10000000))->capture_default_str();
+    c->add_option("--history", d.framesOfHistory, "frames superposed (H); 0: l_max")->type_name("H")
+        ->check(integerIn(0, 100000))->capture_default_str();
+    addSharedRenderOptions(*c, d.render, out.environment);
+    c->add_flag("--validation", out.validation, "enable the Vulkan validation layer (also IRAD_VALIDATION=1)")
+        ->disable_flag_override();
+    c->footer("Renders frame k = 0 .. F-1 of the scene at time start + k / fps with Keller's dynamic instant\n"
+              "radiosity: each frame re-traces one generation of M light paths (every path makes l_max\n"
+              "reflections, l_max = ceil(-log N / log rho-bar), N = M H) and shows the mean of the last H\n"
+              "frames, so no light path is more than H - 1 frames old. --sampler hammersley is a point set,\n"
+              "not a sequence, and cannot be continued frame after frame.\n"
+              "Prints one line per frame (time, VPLs replaced / dropped / in history, instances moved, the\n"
+              "frame's wall time and the time left), then the mean time per frame, l_max, H and M.");
+    return c;
+}
+
+namespace {
+
+// After parsing: the reason when the options do not go together, else empty.
+std::string finishAnimate(const CLI::App& command, const AnimateOptions& out) {
+    if (out.settings.render.sampler == SamplerKind::Hammersley)
         return "--sampler hammersley is a point set, not a sequence: animate needs halton, scrambled or random";
-    if (positionals.size() > 1) return "animate takes one scene, got '" + positionals[1] + "' too";
-    if (!positionals.empty()) out.scene = positionals[0];
     if (out.endFrame > out.frames)
         return "--frame-range " + std::to_string(out.firstFrame) + ":" + std::to_string(out.endFrame) +
                " ends after the last frame (--frames " + std::to_string(out.frames) + ")";
@@ -158,17 +135,13 @@ std::string parseAnimate(const std::vector<std::string>& args, AnimateOptions& o
     if (std::string e = checkPattern("-o", out.output); !e.empty()) return e;
     if (!out.png.empty())
         if (std::string e = checkPattern("--png", out.png); !e.empty()) return e;
-    return {};
+    return checkEnvironmentOptions(command, out.environment);
 }
 
-int runAnimate(const std::vector<std::string>& args) {
-    AnimateOptions opt;
-    bool help = false;
-    if (std::string e = parseAnimate(args, opt, help); !e.empty()) return report(2, e);
-    if (help) {
-        std::printf("%s", kAnimateUsage);
-        return 0;
-    }
+}  // namespace
+
+int runAnimate(const CLI::App& command, AnimateOptions& opt) {
+    if (std::string e = finishAnimate(command, opt); !e.empty()) return report(2, e);
     const std::vector<OutputFile> outputs = frameOutputs(opt);
     if (std::string e = outputUsageError(patternOutputs(opt)); !e.empty()) return report(2, e);
     if (std::string e = outputUsageError(outputs); !e.empty()) return report(2, e);

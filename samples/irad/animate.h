@@ -28,14 +28,13 @@ struct AnimateOptions {
     DynamicSettings settings;  // render.*, pathsPerFrame (M, default 16), framesOfHistory (H, 0: l_max)
 };
 
-// Empty on success, else a one-line reason; `help` is set for --help. The options shared with
-// `irad render` (size, sampler, seed, max bounces, clamp, shadow resolution, camera, batch)
-// are parsed by parseRender, so both commands take and check them alike.
-std::string parseAnimate(const std::vector<std::string>& args, AnimateOptions& out, bool& help);
+// Declares the subcommand's options, bound to `out`. The options shared with `irad render`
+// (size, sampler, seed, max bounces, clamp, shadow resolution, camera, batch, environment) are
+// declared by the same addSharedRenderOptions, so both commands take and check them alike.
+CLI::App* addAnimateCommand(CLI::App& app, AnimateOptions& out);
 
-// The subcommand: 0 on success, 2 for a usage error, 1 for any other failure (one line).
-int runAnimate(const std::vector<std::string>& args);
-
-extern const char* kAnimateUsage;
+// The subcommand, after parsing: 0 on success, 2 for a usage error, 1 for any other failure
+// (one line).
+int runAnimate(const CLI::App& command, AnimateOptions& options);
 
 }  // namespace irad::cli

@@ -1,10 +1,12 @@
-// Command-line parsing for the irad sample executable (conventions.md §4). Parsing never exits: it
-// returns the options or a one-line reason.
+// The irad subcommands' options (conventions.md §4), declared on CLI11 (command_line.h).
+// Parsing never exits: it fills the options or gives a one-line reason.
 #pragma once
 
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "bench.h"
 #include "environment_option.h"
@@ -17,7 +19,7 @@ namespace irad::cli {
 
 struct RenderOptions {
     std::string scene;  // empty: the built-in Cornell box; "builtin:NAME" for other built-ins
-    std::string output = "cornell.exr";  // without -o: named after the built-in scene (parseRender)
+    std::string output;  // without -o: named after the built-in scene (finishRender)
     std::string png;    // empty: none (with no arguments at all: cornell.png)
     float exposure = 0;
     bool validation = false;
@@ -28,7 +30,6 @@ struct RenderOptions {
     bool progressive = true;
     double targetError = 0.1;  // --target-error E
     double timeBudget = 60;    // --time S, seconds
-    bool targetErrorGiven = false, timeGiven = false;
     // --replicate-paths n; not given, it is raised where the walk's truncation in replicates of
     // n paths would exceed a third of the target (render_estimate.h).
     uint32_t replicatePaths = 32;
@@ -40,7 +41,6 @@ struct RenderOptions {
     // relRMSE_lit <= E replaces --paths, --sampler, --shadow-res, --clamp, --interleave and
     // --batch (which may then not be given), and renders that fixed N.
     std::string benchCsv;  // empty: no bench choice
-    bool sizeGiven = false;
     // --compensate SPP: add Kollig & Keller's compensation of the clamp, traced with SPP gather
     // paths per pixel (0: none).
     uint32_t compensateSpp = 0;
@@ -65,19 +65,23 @@ struct CompareOptions {
     std::string image, reference, errorImage;
 };
 
-// Each returns an empty string on success, else the reason; `help` is set for --help.
-std::string parseRender(const std::vector<std::string>& args, RenderOptions& out, bool& help);
-std::string parseReference(const std::vector<std::string>& args, ReferenceOptions& out, bool& help);
-std::string parseCompare(const std::vector<std::string>& args, CompareOptions& out, bool& help);
-std::string parseBench(const std::vector<std::string>& args, BenchOptions& out, bool& help);
+// Each declares a subcommand's options on `app`, bound to `out`, and returns the subcommand.
+CLI::App* addRenderCommand(CLI::App& app, RenderOptions& out);
+CLI::App* addReferenceCommand(CLI::App& app, ReferenceOptions& out);
+CLI::App* addCompareCommand(CLI::App& app, CompareOptions& out);
+CLI::App* addBenchCommand(CLI::App& app, BenchOptions& out);
+
+// The options `irad render` and `irad animate` share, declared alike for both: image size,
+// sampler, seed, bounces, clamp, shadow resolution, camera, batch and the environment.
+void addSharedRenderOptions(CLI::App& command, RenderSettings& settings, EnvironmentOption& environment);
+
+// After parsing: what the options given together mean, and the reason when they do not go
+// together (else empty). `noArguments`: `irad render` alone, which also writes cornell.png.
+std::string finishRender(const CLI::App& command, bool noArguments, RenderOptions& out);
+std::string finishReference(const CLI::App& command, const ReferenceOptions& out);
+std::string finishBench(const CLI::App& command, BenchOptions& out);
 
 // "see irad render --help" (command "" : "see irad --help"), the line after a usage error.
 std::string seeHelp(const std::string& command);
-
-extern const char* kRenderUsage;
-extern const char* kReferenceUsage;
-extern const char* kCompareUsage;
-extern const char* kBenchUsage;
-extern const char* kMainUsage;
 
 }  // namespace irad::cli

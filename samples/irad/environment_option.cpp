@@ -2,27 +2,27 @@
 
 #include <cstdio>
 
+#include "command_line.h"
 #include "irad/environment.h"
 
 namespace irad::cli {
 
-void addEnvironmentOptions(std::map<std::string, Handler>& options, EnvironmentOption& out) {
-    options["--environment"] = [&out](const std::string& v) {
-        if (v.empty()) return std::string("--environment expects a file name");
-        out.file = v;
-        return std::string();
-    };
-    options["--environment-strength"] = [&out](const std::string& v) {
-        float s;
-        if (!parseFloat(v, s) || s < 0) return "--environment-strength expects a number >= 0, got '" + v + "'";
-        out.strength = s;
-        out.strengthGiven = true;
-        return std::string();
-    };
+void addEnvironmentOptions(CLI::App& command, EnvironmentOption& out) {
+    command
+        .add_option("--environment", out.file,
+                    "light the scene with an equirectangular radiance map (OpenEXR or\n"
+                    "Radiance .hdr, +Y up, -Z at the map's centre; docs/environment.md);\n"
+                    "the camera sees it where no geometry is hit (alpha 0 there)")
+        ->type_name("FILE")
+        ->check(satisfying([](const std::string& v) { return !v.empty(); }, "a file name"));
+    command.add_option("--environment-strength", out.strength, "scale the map's radiance by S")
+        ->type_name("S")
+        ->check(numberAtLeast(0))
+        ->capture_default_str();
 }
 
-std::string checkEnvironmentOption(const EnvironmentOption& option) {
-    if (option.strengthGiven && option.file.empty()) return "--environment-strength needs --environment FILE";
+std::string checkEnvironmentOptions(const CLI::App& command, const EnvironmentOption& option) {
+    if (command.count("--environment-strength") && option.file.empty()) return "--environment-strength needs --environment FILE";
     return {};
 }
 

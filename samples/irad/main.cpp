@@ -13,6 +13,7 @@
 #include "bench.h"
 #include "bench_csv.h"
 #include "cli_args.h"
+#include "command_line.h"
 #include "output_files.h"
 #include "setting_names.h"
 #include "irad/compare.h"
@@ -41,7 +42,7 @@ int fail(const std::string& message) {
 
 // One line saying what is wrong, and where the whole usage is: not the usage itself, which
 // would bury that line.
-int usageError(const std::string& message, const char* command) {
+int usageError(const std::string& message, const std::string& command) {
     std::fprintf(stderr, "irad: %s\n%s\n", message.c_str(), cli::seeHelp(command).c_str());
     return 2;
 }
@@ -105,7 +106,7 @@ Status applyTargetError(cli::RenderOptions& opt) {
 
 // The outputs' usage errors (exit 2) and whether they can be written (exit 1), before any work.
 // Returns the exit code, 0 when all is well.
-int checkOutputs(const std::vector<cli::OutputFile>& outputs, const char* command) {
+int checkOutputs(const std::vector<cli::OutputFile>& outputs, const std::string& command) {
     if (std::string e = cli::outputUsageError(outputs); !e.empty()) return usageError(e, command);
     if (std::string e = cli::outputWriteError(outputs); !e.empty()) return fail(e);
     return 0;
@@ -220,14 +221,8 @@ Status renderFixedN(Renderer& renderer, const Scene& scene, const cli::RenderOpt
     return {};
 }
 
-int runRender(const std::vector<std::string>& args) {
-    cli::RenderOptions opt;
-    bool help = false;
-    if (std::string e = cli::parseRender(args, opt, help); !e.empty()) return usageError(e, "render");
-    if (help) {
-        std::printf("%s", cli::kRenderUsage);
-        return 0;
-    }
+int runRender(const CLI::App& command, bool noArguments, cli::RenderOptions& opt) {
+    if (std::string e = cli::finishRender(command, noArguments, opt); !e.empty()) return usageError(e, "render");
     std::vector<cli::OutputFile> outputs{{"-o", opt.output, ".exr"}};
     if (!opt.png.empty()) outputs.push_back({"--png", opt.png, ".png"});
     if (!opt.oracle.empty()) outputs.push_back({"--oracle", opt.oracle, ".exr"});
@@ -279,14 +274,8 @@ int runRender(const std::vector<std::string>& args) {
     return 0;
 }
 
-int runReference(const std::vector<std::string>& args) {
-    cli::ReferenceOptions opt;
-    bool help = false;
-    if (std::string e = cli::parseReference(args, opt, help); !e.empty()) return usageError(e, "reference");
-    if (help) {
-        std::printf("%s", cli::kReferenceUsage);
-        return 0;
-    }
+int runReference(const CLI::App& command, const cli::ReferenceOptions& opt) {
+    if (std::string e = cli::finishReference(command, opt); !e.empty()) return usageError(e, "reference");
     if (int code = checkOutputs({{"-o", opt.output, ".exr"}}, "reference")) return code;
     auto scene = loadScene(opt.scene);
     if (!scene) return fail(scene.message());
@@ -308,25 +297,12 @@ int runReference(const std::vector<std::string>& args) {
     return 0;
 }
 
-int runBench(const std::vector<std::string>& args) {
-    cli::BenchOptions opt;
-    bool help = false;
-    if (std::string e = cli::parseBench(args, opt, help); !e.empty()) return usageError(e, "bench");
-    if (help) {
-        std::printf("%s", cli::kBenchUsage);
-        return 0;
-    }
+int runBench(const CLI::App& command, cli::BenchOptions& opt) {
+    if (std::string e = cli::finishBench(command, opt); !e.empty()) return usageError(e, "bench");
     return cli::runBench(opt);
 }
 
-int runCompare(const std::vector<std::string>& args) {
-    cli::CompareOptions opt;
-    bool help = false;
-    if (std::string e = cli::parseCompare(args, opt, help); !e.empty()) return usageError(e, "compare");
-    if (help) {
-        std::printf("%s", cli::kCompareUsage);
-        return 0;
-    }
+int runCompare(const cli::CompareOptions& opt) {
     if (!opt.errorImage.empty()) {
         // The error image must not overwrite what it compares (the two inputs may be one file).
         for (const std::string* input : {&opt.image, &opt.reference})
@@ -368,18 +344,40 @@ int main(int argc, char** argv) {
 }
 
 static int runCommandLine(int argc, char** argv) {
-    std::vector<std::string> args(argv + 1, argv + argc);
-    if (args.empty() || args[0] == "-h" || args[0] == "--help") {
-        std::printf("%s", irad::cli::kMainUsage);
-        return args.empty() ? 2 : 0;
+    using namespace irad;
+    const std::vector<std::string> args(argv + 1, argv + argc);
+    CLI::App app;
+    cli::describeMainApp(app);
+    cli::RenderOptions render;
+    cli::ReferenceOptions reference;
+    cli::CompareOptions compare;
+    cli::BenchOptions bench;
+    cli::AnimateOptions animate;
+    cli::MergeOptions merge;
+    CLI::App* renderCommand = cli::addRenderCommand(app, render);
+    CLI::App* referenceCommand = cli::addReferenceCommand(app, reference);
+    CLI::App* compareCommand = cli::addCompareCommand(app, compare);
+    CLI::App* benchCommand = cli::addBenchCommand(app, bench);
+    CLI::App* animateCommand = cli::addAnimateCommand(app, animate);
+    CLI::App* mergeCommand = cli::addMergeCommand(app, merge);
+    if (args.empty()) {
+        std::printf("%s", app.help().c_str());
+        return 2;
     }
-    std::string command = args[0];
-    args.erase(args.begin());
-    if (command == "render") return runRender(args);
-    if (command == "reference") return runReference(args);
-    if (command == "compare") return runCompare(args);
-    if (command == "bench") return runBench(args);
-    if (command == "animate") return irad::cli::runAnimate(args);
-    if (command == "merge") return irad::cli::runMerge(args);
-    return usageError("unknown command '" + command + "'", "");
+    const std::string& first = args.front();
+    const bool known = !app.get_subcommands([&](CLI::App* c) { return c->get_name() == first; }).empty();
+    if (!known && first.rfind('-', 0) != 0) return usageError("unknown command '" + first + "'", "");
+    const cli::ParseOutcome parsed = cli::parseCommandLine(app, args);
+    if (parsed.help) {
+        std::printf("%s", app.help().c_str());
+        return 0;
+    }
+    if (!parsed.error.empty()) return usageError(parsed.error, parsed.command);
+    if (renderCommand->parsed()) return runRender(*renderCommand, args.size() == 1, render);
+    if (referenceCommand->parsed()) return runReference(*referenceCommand, reference);
+    if (compareCommand->parsed()) return runCompare(compare);
+    if (benchCommand->parsed()) return runBench(*benchCommand, bench);
+    if (animateCommand->parsed()) return cli::runAnimate(*animateCommand, animate);
+    if (mergeCommand->parsed()) return cli::runMerge(merge);
+    return usageError("no command given", "");
 }

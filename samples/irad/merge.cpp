@@ -6,25 +6,13 @@
 #include <cstring>
 #include <unistd.h>
 
-#include "arg_parsing.h"
+#include "command_line.h"
 #include "irad/image.h"
 #include "irad/shard.h"
 #include "progress_bar.h"
 #include "scene_source.h"
 
 namespace irad::cli {
-
-const char* kMergeUsage =
-    "usage: irad merge PART.exr... -o OUT.exr [--png OUT.png] [--exposure E] [--validation]\n"
-    "  Sums the parts of one sharded render ('irad render ... --shard k/K -o PART.exr', every k of K\n"
-    "  exactly once, in any order) and resolves them as the renderer does: the image equals the\n"
-    "  unsharded render of the same settings up to the order of float additions. Parts of another\n"
-    "  render (scene, settings, irad build, walk), duplicated, missing or corrupt parts are refused\n"
-    "  with a line naming the file, and nothing is written.\n"
-    "  -o, --output FILE   OpenEXR output, RGBA float\n"
-    "  --png FILE          sRGB preview beside it\n"
-    "  --exposure E        preview exposure in stops (default 0)\n"
-    "  --validation        enable the Vulkan validation layer (also IRAD_VALIDATION=1)\n";
 
 namespace {
 
@@ -76,33 +64,27 @@ int renderShard(Renderer& renderer, const Scene& scene, const RenderOptions& opt
     return 0;
 }
 
-int runMerge(const std::vector<std::string>& args) {
-    std::string output, png;
-    float exposure = 0;
-    bool validation = false, help = false;
-    std::map<std::string, Handler> options{
-        {"-o", [&](const std::string& v) { output = v; return std::string(); }},
-        {"--output", [&](const std::string& v) { output = v; return std::string(); }},
-        {"--png", [&](const std::string& v) { png = v; return std::string(); }},
-        {"--exposure", [&](const std::string& v) {
-             return parseFloat(v, exposure) ? std::string() : "--exposure expects a number, got '" + v + "'";
-         }},
-    };
-    std::map<std::string, std::function<void()>> flags{{"--validation", [&] { validation = true; }}};
-    std::vector<std::string> parts;
-    std::string e = walkArgs(args, options, flags, parts, help);
-    if (e.empty() && !help && parts.empty()) e = "merge needs the parts to merge (PART.exr ...)";
-    if (e.empty() && !help && output.empty()) e = "merge needs -o OUT.exr";
-    if (!e.empty()) {
-        std::fprintf(stderr, "irad: %s\n%s", e.c_str(), kMergeUsage);
-        return 2;
-    }
-    if (help) {
-        std::printf("%s", kMergeUsage);
-        return 0;
-    }
+CLI::App* addMergeCommand(CLI::App& app, MergeOptions& out) {
+    CLI::App* c = addCommand(app, "merge", "sum the parts of a sharded render (render --shard k/K) into its image");
+    c->add_option("PART", out.parts, "the parts, OpenEXR")->required()->type_name("");
+    c->add_option("-o,--output", out.output, "OpenEXR output, RGBA float")->type_name("FILE")->required();
+    c->add_option("--png", out.png, "sRGB preview beside it")->type_name("FILE");
+    c->add_option("--exposure", out.exposure, "preview exposure in stops")->type_name("E")->check(finiteNumber())
+        ->capture_default_str();
+    c->add_flag("--validation", out.validation, "enable the Vulkan validation layer (also IRAD_VALIDATION=1)")
+        ->disable_flag_override();
+    c->footer("Sums the parts of one sharded render ('irad render ... --shard k/K -o PART.exr', every k of K\n"
+              "exactly once, in any order) and resolves them as the renderer does: the image equals the\n"
+              "unsharded render of the same settings up to the order of float additions. Parts of another\n"
+              "render (scene, settings, irad build, walk), duplicated, missing or corrupt parts are refused\n"
+              "with a line naming the file, and nothing is written.");
+    return c;
+}
+
+int runMerge(const MergeOptions& opt) {
+    const std::vector<std::string>& parts = opt.parts;
     for (const std::string& p : parts)
-        if (p == output) return fail(output + ": is one of the parts; give the merged image another name");
+        if (p == opt.output) return fail(opt.output + ": is one of the parts; give the merged image another name");
 
     const auto start = std::chrono::steady_clock::now();
     // The headers first: a part that is not a whole irad part fails here, before any pixels are
@@ -146,23 +128,23 @@ int runMerge(const std::vector<std::string>& args) {
 
     const auto resolveStart = std::chrono::steady_clock::now();
     DeviceOptions device;
-    device.validation = validation || validationFromEnvironment();
+    device.validation = opt.validation || validationFromEnvironment();
     auto renderer = Renderer::create(device);
     if (!renderer) return fail(renderer.message());
     auto image = (*renderer)->resolvePart(*total);
-    if (!image) return fail(output + ": " + image.message());
+    if (!image) return fail(opt.output + ": " + image.message());
     const double resolveSeconds = secondsSince(resolveStart);
-    if (Status s = writeExr(*image, output); !s) return fail(s.message());
-    if (!png.empty())
-        if (Status s = writePng(*image, png, exposure); !s) return fail(s.message());
+    if (Status s = writeExr(*image, opt.output); !s) return fail(s.message());
+    if (!opt.png.empty())
+        if (Status s = writePng(*image, opt.png, opt.exposure); !s) return fail(s.message());
     const auto scene = total->info.find("scene");
     std::fprintf(stderr,
                  "merged %zu parts of %s (%llu VPLs, %u passes, %ux%u): read and summed in %.3f s, resolved in "
                  "%.3f s (device: %s)\nwrote %s%s%s\n",
                  parts.size(), scene == total->info.end() ? "the render" : scene->second.c_str(),
                  static_cast<unsigned long long>(total->vplCount), total->passes, total->width, total->height,
-                 readSeconds, resolveSeconds, (*renderer)->deviceName().c_str(), output.c_str(),
-                 png.empty() ? "" : " and ", png.c_str());
+                 readSeconds, resolveSeconds, (*renderer)->deviceName().c_str(), opt.output.c_str(),
+                 opt.png.empty() ? "" : " and ", opt.png.c_str());
     return 0;
 }
 

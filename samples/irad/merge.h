@@ -16,10 +16,18 @@ namespace irad::cli {
 // 1 with a one-line error.
 int renderShard(Renderer& renderer, const Scene& scene, const RenderOptions& opt, double loadSeconds);
 
-// `irad merge`: 0 on success, 2 for a usage error, 1 for a refused part or a failed resolve
-// (one line naming the file); nothing is written unless the whole set merges.
-int runMerge(const std::vector<std::string>& args);
+struct MergeOptions {
+    std::vector<std::string> parts;
+    std::string output, png;
+    float exposure = 0;
+    bool validation = false;
+};
 
-extern const char* kMergeUsage;
+// Declares `irad merge`'s options, bound to `out`.
+CLI::App* addMergeCommand(CLI::App& app, MergeOptions& out);
+
+// `irad merge`, after parsing: 0 on success, 1 for a refused part or a failed resolve (one line
+// naming the file); nothing is written unless the whole set merges.
+int runMerge(const MergeOptions& options);
 
 }  // namespace irad::cli
