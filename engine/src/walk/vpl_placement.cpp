@@ -126,8 +126,7 @@ std::vector<ViewPoint> traceVisiblePoints(const SceneGeometry& geometry, const R
 }
 
 // What the visible points see of one candidate: the sum over them of f_x G V per unit power
-// (per channel), and the partition's camera density p_C at the candidate (surface candidates;
-// trueNormal, when given, is y's geometric normal for the exact sub-path density).
+// (per channel), and the partition's camera density p_C at the candidate (surface candidates).
 struct CandidateView {
     glm::vec3 received{0};     // sum_m f_{x_m} G V / power
     double density = 0;        // p_C with the VPL's normal (the partition's function)
@@ -151,20 +150,28 @@ double densityTerm(const ViewPoint& x, glm::vec3 y, glm::vec3 n) {
 
 size_t subsetSize(size_t points, size_t stride) { return stride ? (points + stride - 1) / stride : 0; }
 
-CandidateView viewOf(const RayScene& rays, const std::vector<ViewPoint>& points, const Vpl& v,
-                     const glm::vec3* trueNormal, bool wantDensity, bool stopAtFirstReceiver, size_t stride,
-                     float maxG, float radius, uint64_t& traced) {
+// What viewOf computes beyond `received` and `anyReceiver`.
+struct ViewQuery {
+    bool density = false;                   // density (and trueDensity), for surface candidates only
+    const glm::vec3* trueNormal = nullptr;  // y's geometric normal, for trueDensity; null: none
+    size_t stride = 0;                      // subsetDensity over every stride-th point; 0: none
+    bool stopAtFirstReceiver = false;       // only anyReceiver is wanted (prune)
+    float maxG = 0;                         // the clamp on cos cos / d^2 in `received`
+};
+
+CandidateView viewOf(const RayScene& rays, const std::vector<ViewPoint>& points, const Vpl& v, const ViewQuery& query,
+                     float radius, uint64_t& traced) {
     CandidateView out;
     Vpl unit = v;
     unit.power = glm::vec3(1);
     const bool surface = v.kind == VplKind::Surface;
     for (size_t i = 0; i < points.size(); ++i) {
         const ViewPoint& x = points[i];
-        glm::vec3 g = vplIrradiance(unit, x.position, x.shadingNormal, maxG);
+        glm::vec3 g = vplIrradiance(unit, x.position, x.shadingNormal, query.maxG);
         double pBar = 0, pTrue = 0;
-        if (wantDensity && surface) {
+        if (query.density && surface) {
             pBar = densityTerm(x, v.position, v.normal);
-            if (trueNormal) pTrue = densityTerm(x, v.position, *trueNormal);
+            if (query.trueNormal) pTrue = densityTerm(x, v.position, *query.trueNormal);
         }
         if (!hasEnergy(g) && pBar <= 0 && pTrue <= 0) continue;
         ++traced;
@@ -172,16 +179,16 @@ CandidateView viewOf(const RayScene& rays, const std::vector<ViewPoint>& points,
         out.received += x.albedo * g;
         out.density += pBar;
         out.trueDensity += pTrue;
-        if (stride && i % stride == 0) out.subsetDensity += pBar;
+        if (query.stride && i % query.stride == 0) out.subsetDensity += pBar;
         if (hasEnergy(g)) {
             out.anyReceiver = true;
-            if (stopAtFirstReceiver) break;
+            if (query.stopAtFirstReceiver) break;
         }
     }
     double m = double(std::max<size_t>(1, points.size()));
     out.density /= m;
     out.trueDensity /= m;
-    if (stride) out.subsetDensity /= double(subsetSize(points.size(), stride));
+    if (query.stride) out.subsetDensity /= double(subsetSize(points.size(), query.stride));
     return out;
 }
 
@@ -303,7 +310,10 @@ void prune(const RayScene& rays, const std::vector<ViewPoint>& points, const Pla
     std::vector<uint8_t> received(vpls.size(), 0);
     std::vector<uint64_t> traced(vpls.size(), 0);
     parallelFor(vpls.size(), 64, threads, [&](uint64_t i) {
-        CandidateView cv = viewOf(rays, points, vpls[i], nullptr, false, true, 0, maxG, radius, traced[i]);
+        ViewQuery query;
+        query.stopAtFirstReceiver = true;
+        query.maxG = maxG;
+        CandidateView cv = viewOf(rays, points, vpls[i], query, radius, traced[i]);
         received[i] = cv.anyReceiver;
     });
     r.raysTraced += std::accumulate(traced.begin(), traced.end(), uint64_t(0));
@@ -380,8 +390,11 @@ void view(const SceneGeometry& geometry, const RayScene& rays, const WalkSetting
     {
         std::vector<uint64_t> traced(walkVpls.size(), 0);
         parallelFor(walkVpls.size(), 64, threads, [&](uint64_t i) {
-            bool weighted = cameraPaths > 0 && walkVpls[i].kind == VplKind::Surface && walkVpls[i].level >= 1;
-            lightView[i] = viewOf(rays, points, walkVpls[i], nullptr, weighted, false, stride, maxG, radius, traced[i]);
+            ViewQuery query;
+            query.density = cameraPaths > 0 && walkVpls[i].kind == VplKind::Surface && walkVpls[i].level >= 1;
+            query.stride = stride;
+            query.maxG = maxG;
+            lightView[i] = viewOf(rays, points, walkVpls[i], query, radius, traced[i]);
         });
         r.raysTraced += std::accumulate(traced.begin(), traced.end(), uint64_t(0));
     }
@@ -450,7 +463,11 @@ void view(const SceneGeometry& geometry, const RayScene& rays, const WalkSetting
         parallelFor(gw.vpls.size(), 64, threads, [&](uint64_t i) {
             const Vpl& v = gw.vpls[i];
             if (v.kind != VplKind::Surface || v.level + 2 > levels) return;
-            gatherView[i] = viewOf(rays, subset, v, nullptr, v.level >= 1, false, 1, maxG, radius, traced[i]);
+            ViewQuery query;
+            query.density = v.level >= 1;
+            query.stride = 1;
+            query.maxG = maxG;
+            gatherView[i] = viewOf(rays, subset, v, query, radius, traced[i]);
         });
         r.raysTraced += std::accumulate(traced.begin(), traced.end(), uint64_t(0));
     }
@@ -577,7 +594,12 @@ void view(const SceneGeometry& geometry, const RayScene& rays, const WalkSetting
             if (glm::dot(x.geometricNormal, w) <= 0) return;
             if (!hitFrom(x.position, x.geometricNormal, w, out.y, traced[c])) return;
             Vpl probe = probeAt(out.y);
-            out.seen = viewOf(rays, points, probe, &out.y.geometricNormal, true, false, stride, maxG, radius, traced[c]);
+            ViewQuery query;
+            query.density = true;
+            query.trueNormal = &out.y.geometricNormal;
+            query.stride = stride;
+            query.maxG = maxG;
+            out.seen = viewOf(rays, points, probe, query, radius, traced[c]);
             // A first hit its own visible point does not see (an occlusion test that grazes an
             // edge) has no density to divide by: the sub-path is lost, and counted.
             if (!(out.seen.trueDensity > 0 && out.seen.density > 0)) {
