@@ -8,7 +8,8 @@
 // Every mode keeps the estimator of conventions.md §2 unbiased: the image is the sum over VPLs of
 //   f_x P V G(x, y),
 // and each mode only changes which VPLs are summed and with what power, so that the expected
-// sum stays the same. The derivation, as the code follows it:
+// sum stays the same. The derivation, as the code follows it (view: ViewPlacement,
+// view_placement.h, a method per step):
 //
 // 1. Camera-visible points X = {x_m}, m < M: primary rays through Halton (2, 3) points of the
 //    image, with the rasteriser's camera. They are fixed before anything else is drawn.
