@@ -22,3 +22,16 @@ void shadowBasis(vec3 n, out vec3 t, out vec3 b) {
     b = vec3(c, s + n.y * n.y * a, -n.y);
 }
 
+
+// A direction in 32 bits for the corner-line test (shadow.frag writes it, shade.frag reads it):
+// x, y, z as 10-bit signed integers, scaled so that the largest is 511. Decoded with three
+// bitfield extracts per component of a gather, cheaper on lavapipe than an octahedral map, and
+// only the signs of dot products with it matter.
+const float kNormalScale = 511.0;
+
+uint packNormal(vec3 n) {
+    float m = max(abs(n.x), max(abs(n.y), abs(n.z)));
+    if (!(m > 0.0)) return 0u;
+    ivec3 q = ivec3(round(n * (kNormalScale / m)));
+    return uint(q.x & 1023) | (uint(q.y & 1023) << 10) | (uint(q.z & 1023) << 20);
+}

@@ -24,6 +24,7 @@ layout(set = 0, binding = 2) uniform sampler2D gAlbedo;
 layout(set = 0, binding = 3) uniform sampler2D gEmission;
 // Every shadow map face, layer 6 slot + face: a directional light's map in its slot's face 0.
 layout(set = 0, binding = 4) uniform sampler2DArray shadowMaps;
+layout(set = 0, binding = 9) uniform usampler2DArray shadowNormals;  // shadow.frag
 // The pass's VPLs. A uniform block, not a storage buffer: lavapipe turns each component of a
 // storage-buffer load in a fragment shader into a branchy loop over the eight lanes, and each
 // uniform-block component into eight scalar loads (docs/performance-shading.md).
@@ -112,9 +113,15 @@ float cubeVisibility(GpuVpl v, vec3 x, vec3 n) {
     bool behindBlend = occluder * ma > pc.nearPlane * (1.0 + 1e-5);
     // An occluder that ends within a texel of the receiver's ray (a wall that meets another
     // only along a corner line) blends with what lies past its end. A texel that sees something
-    // both in front of the receiver's plane and nearer than the receiver shadows it: in front,
-    // when nearer than where the texel's ray meets the plane (planeOffset / toward), or when the
-    // ray never meets it (toward >= 0). The four texels at once, without a loop or a branch.
+    // in front of the receiver's plane, nearer than the receiver, and with the receiver behind it
+    // shadows it. In front: nearer than where the texel's ray meets the plane (planeOffset /
+    // toward), or the ray never meets it (toward >= 0). Behind: on the far side of the plane of
+    // the surface the texel sees (its point near / stored along the texel's ray, its normal from
+    // shadow.frag, toward the VPL), or less than a twentieth of a footprint in front of it. A
+    // wall across a concave edge from the receiver has the receiver in front of it, and so lets
+    // its light through; a receiver at a corner line, raised onto the plane of the wall beyond
+    // it, stays dark.
+    // The four texels at once, without a loop or a branch.
     vec3 normal = vec3(dot(n, v.tangent.xyz), dot(n, v.bitangent.xyz), dot(n, v.axis.xyz));
     vec3 faceNormal = vec3(dot(face.sc, normal), dot(face.tc, normal), dot(face.ma, normal));
     float planeOffset = dot(local, normal);  // < 0: the VPL is on the plane's front side
@@ -124,7 +131,15 @@ float cubeVisibility(GpuVpl v, vec3 x, vec3 n) {
     bvec4 nearer = greaterThan(stored * ma, vec4(pc.nearPlane));
     bvec4 inFront = bvec4(uvec4(greaterThanEqual(toward, vec4(0.0))) |
                           uvec4(greaterThan(pc.nearPlane * toward, stored * planeOffset)));
-    bvec4 shadows = bvec4(uvec4(nearer) & uvec4(inFront));
+    uvec4 packedNormals = textureGather(shadowNormals, vec3((corner + 1.0) / res, 6.0 * float(v.info.y) + face.layer));
+    ivec4 bits = ivec4(packedNormals);
+    vec4 mx = vec4(bitfieldExtract(bits, 0, 10)), my = vec4(bitfieldExtract(bits, 10, 10));
+    vec4 mz = vec4(bitfieldExtract(bits, 20, 10));
+    // (receiver - seen point) . m, times stored: stored (local . m) - near (ray . m).
+    vec4 side = stored * (dot(face.sc, local) * mx + dot(face.tc, local) * my + ma * mz) -
+                pc.nearPlane * (rayS * mx + rayT * my + mz);
+    bvec4 behind = lessThan(side, (0.05 * kNormalScale) * footprint * stored);
+    bvec4 shadows = bvec4(uvec4(nearer) & uvec4(inFront) & uvec4(behind));
     return behindBlend || any(shadows) ? 0.0 : 1.0;
 }
 
@@ -249,7 +264,13 @@ void main() {
         outColor = outEmission = vec4(0.0);
         return;
     }
-    vec3 x = position.xyz;
+    // Within the G-buffer's precision of a T-junction, its depth test can keep a fragment of the
+    // surface just behind the one the camera sees: the floor running on beneath a zero-thickness
+    // wall into the next room. Moved 10 near (1e-4 R, far more than that precision and far less
+    // than a shadow texel) toward the viewer, the receiver is on the seen side again
+    // (docs/visibility.md).
+    vec3 toViewer = normalize(cameras[0].position.xyz - position.xyz);
+    vec3 x = position.xyz + toViewer * (10.0 * pc.nearPlane);
     vec3 n = texelFetch(gNormal, pixel, 0).xyz;
     vec3 rho = texelFetch(gAlbedo, pixel, 0).rgb;
     vec3 le = texelFetch(gEmission, pixel, 0).rgb;
@@ -257,7 +278,7 @@ void main() {
     if (kSpecular) {
         vec4 specular = texelFetch(gSpecular, pixel, 0);
         vec3 ns = normalize(n);
-        vec3 v = normalize(cameras[0].position.xyz - x);
+        vec3 v = toViewer;
         for (uint k = first; k < pc.vplCount; k += classes) {
             vec3 l;
             vec3 e = vplIrradiance(vplAt(k), x, n, l);

@@ -4,6 +4,8 @@
 #include "common.glsl"
 
 layout(location = 0) in vec3 inPosition;
+// The vertex in the face's own coordinates (sc, tc, ma): shadow.frag's normal is taken there.
+layout(location = 0) out vec3 outFacePosition;
 
 // Records in a pass's window of the VPL buffer. A uniform block, not a storage buffer: llvmpipe
 // turns each storage-buffer component a vertex reads into a branchy loop over the lanes, a
@@ -35,8 +37,7 @@ const vec3 kFaceSigns[6] = vec3[](vec3(-1, -1, 1), vec3(1, -1, -1), vec3(1, 1, 1
 // shared/LAVAPIPE.md). Faces a VPL does not need are culled here: every vertex behind w = 0
 // clips the whole triangle, which costs ~20 ns a triangle.
 //
-// The depth is the rasteriser's own (no fragment shader, which halves the cost of a map on
-// lavapipe), stored so that nearer is larger (the pass tests GREATER against a clear of 0):
+// The depth is the rasteriser's own, stored so that nearer is larger (the pass tests GREATER against a clear of 0):
 // cube faces hold reversed-Z near / ma, ma the distance along the face's major axis, which
 // float resolves to the same relative precision at every distance; directional maps hold
 // 1 - (distance along the light) / far. shade.frag decodes both.
@@ -48,6 +49,7 @@ void main() {
     gl_Layer = int(slot - pc.firstSlot) * 6 + face;
     uint kind = v.info.x;
     bool needed = kind == kDirectional ? face == 0 : !(kind == kSurface && v.info.z == 0u && face == 5);
+    outFacePosition = vec3(0.0);
     if (!needed) {
         gl_Position = vec4(0.0, 0.0, 0.0, -1.0);
         return;
@@ -64,6 +66,7 @@ void main() {
     ivec3 a = kFaceAxes[face];
     vec3 s = kFaceSigns[face];
     float ma = s.z * r[a.z];
+    outFacePosition = vec3(s.x * r[a.x], s.y * r[a.y], ma);
     // z / w = near / ma, and nothing is clipped far away. Nearer than the near plane z / w > 1,
     // which the pipeline's depth clamp draws at 1, the nearest depth, instead of clipping it
     // away (which would open a hole in the map toward a wall closer than near).

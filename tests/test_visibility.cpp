@@ -86,6 +86,22 @@ TEST(Visibility, SealedRoomsDarkRoomIsBlack) {
     EXPECT_GT(test::meanRadiance(test::renderOrFail(scene, lit)), 0.05);
 }
 
+// Within the G-buffer's depth precision of a T-junction the camera's rasteriser can keep a
+// fragment of the floor or wall running on beneath the divider into the lit room; shade.frag
+// moves every receiver 1e-4 R toward the viewer, back onto the side the camera sees. The
+// configuration where that showed (N = 4096, 64 texels, 40 x 40: 16 pixels up to 1.1e-3 before
+// the move) is black. (At 32 x 32 one pixel keeps 1.8e-4: docs/visibility.md, known limits.)
+TEST(Visibility, SealedRoomsDarkRoomIsBlackAtTheCamerasTJunctions) {
+    RenderSettings s;
+    s.width = s.height = 40;
+    s.camera = 0;
+    s.paths = 4096;
+    s.shadowResolution = 64;
+    Image image = test::renderOrFail(sealedRooms(), s);
+    ASSERT_FALSE(image.rgba.empty());
+    EXPECT_LE(brightestChannel(image), 1e-6f);
+}
+
 // The render and the oracle of its own VPLs.
 struct RenderAndOracle {
     Image image, oracle;
@@ -133,8 +149,8 @@ TEST(Visibility, OracleIsTheRenderWhereNothingOccludes) {
 }
 
 // The shadow maps' error on the Cornell box shrinks with the texel: halved or better from 256
-// to 1024 (the contact band at concave edges is a texel footprint wide), and within 0.015 at
-// 1024. The default 256 is reported by `irad render --oracle` and in docs/visibility.md.
+// to 1024 (what is left is the blend's error at occluder edges, a texel footprint wide), and
+// within 0.015 at 1024.
 TEST(Visibility, CornellShadowErrorShrinksWithTheTexel) {
     RenderSettings s;
     s.width = s.height = 48;
@@ -144,6 +160,23 @@ TEST(Visibility, CornellShadowErrorShrinksWithTheTexel) {
     const double at1024 = visibilityError(scene, s, 1024);
     EXPECT_LE(at1024, 0.5 * at256);
     EXPECT_LE(at1024, 0.015);
+}
+
+// At the default resolution the shadow maps' error is within the budget of 0.03 relRMSE_lit, on
+// the Cornell box and on the sealed rooms' lit side (the zero-thickness divider, its
+// T-junctions and corner lines seen from the room the light is in). The oracle shares the
+// render's VPLs, passes and jitters, so the comparison carries no estimator noise: the figure
+// is the maps' bias alone, and the budget is the bound itself. 128 x 128 pixels resolve the
+// band along the box's concave edges; a corner-line test that shadows every receiver near a
+// concave edge (whether or not it lies behind the wall the texel sees) measures 0.035 on the
+// box here and fails.
+TEST(Visibility, ShadowErrorAtTheDefaultResolutionIsWithinBudget) {
+    RenderSettings s;
+    s.width = s.height = 128;
+    s.paths = 64;
+    EXPECT_LE(visibilityError(cornellBox(), s, RenderSettings{}.shadowResolution), 0.03);
+    s.camera = 1;
+    EXPECT_LE(visibilityError(sealedRooms(), s, RenderSettings{}.shadowResolution), 0.03);
 }
 
 }  // namespace

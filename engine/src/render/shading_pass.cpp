@@ -55,6 +55,7 @@ Result<std::unique_ptr<ShadingPass>> ShadingPass::create(const VulkanContext& ct
     // The glTF BRDF's inputs; bound (to stand-ins) in the diffuse variant too, which never reads them.
     bindings.push_back({7, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT});
     bindings.push_back({8, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT});
+    bindings.push_back({9, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT});
     auto setLayout = createSetLayout(ctx, bindings);
     if (!setLayout) return setLayout.status();
     pass->setLayout_ = std::move(*setLayout);
@@ -87,7 +88,7 @@ Result<std::unique_ptr<ShadingPass>> ShadingPass::create(const VulkanContext& ct
     pass->pipeline_ = std::move(*pipeline);
 
     auto set = createDescriptorSet(ctx, pass->setLayout_.get(),
-                                   {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 6},
+                                   {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 7},
                                     {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, 1},
                                     {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1}});
     if (!set) return set.status();
@@ -103,6 +104,8 @@ Result<std::unique_ptr<ShadingPass>> ShadingPass::create(const VulkanContext& ct
     writeBufferDescriptors(ctx, ds, 6, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, &buffer, 1);
     writeImageDescriptors(ctx, ds, 7, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &specularImage, 1);
     writeBufferDescriptors(ctx, ds, 8, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &cameraBuffer, 1);
+    VkDescriptorImageInfo normals{sampler, shadows.normalArrayView(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    writeImageDescriptors(ctx, ds, 9, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &normals, 1);
     return pass;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "irad_shaders/shadow.frag.spv.h"
 #include "irad_shaders/shadow.vert.spv.h"
 #include "render/gpu_types.h"
 
@@ -17,24 +18,30 @@ struct ShadowPush {
 
 namespace {
 
-// The 6 layers of each of `count` slots from `first`, as the attachment of one render pass.
-Result<OwnedImageView> slotsView(const VulkanContext& ctx, VkImage image, uint32_t first, uint32_t count) {
+constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
+constexpr VkFormat kNormalFormat = VK_FORMAT_R32_UINT;  // octahedral, 2 x 16 bits (common.glsl)
+
+// The 6 layers of each of `count` slots from `first`, as an attachment of one render pass.
+Result<OwnedImageView> slotsView(const VulkanContext& ctx, const GpuImage& image, VkFormat format,
+                                 VkImageAspectFlags aspect, uint32_t first, uint32_t count) {
     VkImageViewCreateInfo info{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
-    info.image = image;
+    info.image = image.handle();
     info.viewType = VK_IMAGE_VIEW_TYPE_2D_ARRAY;
-    info.format = VK_FORMAT_D32_SFLOAT;
-    info.subresourceRange = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 6 * first, 6 * count};
+    info.format = format;
+    info.subresourceRange = {aspect, 0, 1, 6 * first, 6 * count};
     VkImageView view = VK_NULL_HANDLE;
     IRAD_VK_TRY(vkCreateImageView(ctx.device(), &info, nullptr, &view));
     return OwnedImageView(ctx.device(), view);
 }
 
-Result<OwnedFramebuffer> slotsFramebuffer(const VulkanContext& ctx, VkRenderPass renderPass, VkImageView view,
-                                          uint32_t resolution, uint32_t count) {
+// Attachment 0 the normals, 1 the depth (createRenderPass's order).
+Result<OwnedFramebuffer> slotsFramebuffer(const VulkanContext& ctx, VkRenderPass renderPass, VkImageView normals,
+                                          VkImageView depth, uint32_t resolution, uint32_t count) {
+    VkImageView views[2] = {normals, depth};
     VkFramebufferCreateInfo fb{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
     fb.renderPass = renderPass;
-    fb.attachmentCount = 1;
-    fb.pAttachments = &view;
+    fb.attachmentCount = 2;
+    fb.pAttachments = views;
     fb.width = fb.height = resolution;
     fb.layers = 6 * count;
     VkFramebuffer framebuffer;
@@ -51,7 +58,7 @@ Result<std::unique_ptr<ShadowPass>> ShadowPass::create(const VulkanContext& ctx,
     pass->resolution_ = resolution;
     pass->slotsPerRenderPass_ = std::clamp<uint32_t>(slotsPerRenderPass, 1, slots);
     ImageDesc desc;
-    desc.format = VK_FORMAT_D32_SFLOAT;
+    desc.format = kDepthFormat;
     desc.width = desc.height = resolution;
     desc.layers = 6 * slots;
     desc.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
@@ -59,18 +66,27 @@ Result<std::unique_ptr<ShadowPass>> ShadowPass::create(const VulkanContext& ctx,
     auto depth = GpuImage::create(ctx, desc);
     if (!depth) return depth.status();
     pass->depth_ = std::move(*depth);
+    desc.format = kNormalFormat;
+    desc.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+    desc.aspect = VK_IMAGE_ASPECT_COLOR_BIT;
+    auto normals = GpuImage::create(ctx, desc);
+    if (!normals) return normals.status();
+    pass->normals_ = std::move(*normals);
 
-    auto rp = createRenderPass(ctx, {}, VK_FORMAT_D32_SFLOAT, VK_IMAGE_LAYOUT_UNDEFINED,
+    auto rp = createRenderPass(ctx, {kNormalFormat}, kDepthFormat, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
                                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     if (!rp) return rp.status();
     pass->renderPass_ = std::move(*rp);
     for (uint32_t first = 0; first < slots; first += pass->slotsPerRenderPass_) {
         uint32_t count = std::min(pass->slotsPerRenderPass_, slots - first);
-        auto view = slotsView(ctx, pass->depth_.handle(), first, count);
-        if (!view) return view.status();
-        auto fb = slotsFramebuffer(ctx, pass->renderPass_.get(), view->get(), resolution, count);
+        auto depthView = slotsView(ctx, pass->depth_, kDepthFormat, VK_IMAGE_ASPECT_DEPTH_BIT, first, count);
+        if (!depthView) return depthView.status();
+        auto normalView = slotsView(ctx, pass->normals_, kNormalFormat, VK_IMAGE_ASPECT_COLOR_BIT, first, count);
+        if (!normalView) return normalView.status();
+        auto fb = slotsFramebuffer(ctx, pass->renderPass_.get(), normalView->get(), depthView->get(), resolution, count);
         if (!fb) return fb.status();
-        pass->views_.push_back(std::move(*view));
+        pass->views_.push_back(std::move(*depthView));
+        pass->views_.push_back(std::move(*normalView));
         pass->framebuffers_.push_back(std::move(*fb));
     }
 
@@ -83,8 +99,12 @@ Result<std::unique_ptr<ShadowPass>> ShadowPass::create(const VulkanContext& ctx,
     pass->layout_ = std::move(*layout);
     auto vs = createShader(ctx, shadow_vert, sizeof(shadow_vert));
     if (!vs) return vs.status();
+    auto fs = createShader(ctx, shadow_frag, sizeof(shadow_frag));
+    if (!fs) return fs.status();
     GraphicsPipelineDesc pd;
-    pd.vertex = vs->get();  // no fragment shader: the rasteriser writes the depth (shadow.vert)
+    pd.vertex = vs->get();  // the rasteriser writes the depth (shadow.vert)
+    pd.fragment = fs->get();  // and the surface's normal (shadow.frag)
+    pd.colorAttachments = 1;
     const uint32_t passStride = uint32_t(passBytes / sizeof(GpuVpl));  // the uniform block's records
     VkSpecializationMapEntry strideEntry{0, 0, sizeof(uint32_t)};
     VkSpecializationInfo specialization{1, &strideEntry, sizeof(passStride), &passStride};
@@ -113,20 +133,21 @@ Result<std::unique_ptr<ShadowPass>> ShadowPass::create(const VulkanContext& ctx,
 }
 
 void ShadowPass::recordInitialLayout(VkCommandBuffer cmd) const {
-    transitionImage(cmd, depth_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                    VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, 0, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT,
-                    VK_ACCESS_SHADER_READ_BIT);
+    for (const GpuImage* image : {&depth_, &normals_})
+        transitionImage(cmd, *image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                        VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, 0, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT,
+                        VK_ACCESS_SHADER_READ_BIT);
 }
 
 void ShadowPass::record(VkCommandBuffer cmd, const GpuScene& scene, uint32_t vplOffset, uint32_t vplCount,
                         const ShadowFrame& frame, const std::vector<ShadowView>& views, ShadowWork& work) const {
-    VkClearValue clear{};
-    clear.depthStencil.depth = 0.0f;  // nothing drawn: infinitely far
+    VkClearValue clear[2] = {};
+    clear[1].depthStencil.depth = 0.0f;  // nothing drawn: infinitely far (and no normal)
     VkRenderPassBeginInfo begin{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
     begin.renderPass = renderPass_.get();
     begin.renderArea = {{0, 0}, {resolution_, resolution_}};
-    begin.clearValueCount = 1;
-    begin.pClearValues = &clear;
+    begin.clearValueCount = 2;
+    begin.pClearValues = clear;
     VkViewport viewport{0, 0, float(resolution_), float(resolution_), 0, 1};
     VkRect2D scissor{{0, 0}, {resolution_, resolution_}};
     // Bound state outlasts render passes within a command buffer: bound once for all slots.

@@ -1,5 +1,5 @@
-// Cube shadow maps for one batch of VPLs: a D32 cube-map array with a slot (6 layers) per
-// VPL, filled by layered render passes of a few slots each, whose draws are instanced once per
+// Cube shadow maps for one batch of VPLs: a D32 layer array with a slot (6 layers) per VPL,
+// and beside it the seen surfaces' normals, filled by layered render passes of a few slots each, whose draws are instanced once per
 // (VPL, face); the vertex shader derives each face's projection from the VPL record and culls
 // unneeded faces. Several small render passes, rather than one for the batch, let lavapipe
 // rasterise one while it sets up the next (measured 1.5x on the maps, tests/bench).
@@ -37,14 +37,16 @@ public:
     void record(VkCommandBuffer cmd, const GpuScene& scene, uint32_t vplOffset, uint32_t vplCount,
                 const ShadowFrame& frame, const std::vector<ShadowView>& views, ShadowWork& work) const;
 
-    // Every face of every slot, layer 6 slot + face (shade.frag picks the face itself).
+    // Every face of every slot, layer 6 slot + face (shade.frag picks the face itself): the
+    // depths, and beside them the normals of what each texel sees (shadow.frag).
     VkImageView layerArrayView() const { return depth_.view(); }
+    VkImageView normalArrayView() const { return normals_.view(); }
     uint32_t resolution() const { return resolution_; }
 
 private:
     ShadowPass() = default;
     uint32_t resolution_ = 0;
-    GpuImage depth_;
+    GpuImage depth_, normals_;
     OwnedRenderPass renderPass_;
     uint32_t slotsPerRenderPass_ = 1;
     std::vector<OwnedImageView> views_;  // the layers of each render pass's slots
@@ -62,7 +64,7 @@ private:
 inline uint32_t shadowSlotsPerRenderPass(size_t drawCount) { return uint32_t((drawCount + 15) / 16); }
 
 // Bytes one slot takes, to size batches against memory.
-inline uint64_t shadowSlotBytes(uint32_t resolution) { return 6ull * resolution * resolution * 4; }
+inline uint64_t shadowSlotBytes(uint32_t resolution) { return 6ull * resolution * resolution * (4 + 4); }
 
 // A cube face's half-width in its own coordinates (sc / ma, tc / ma): one texel wider on every
 // side than the 90 degrees a cube needs, so that the 2 x 2 texels around any direction lie on
