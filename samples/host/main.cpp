@@ -177,7 +177,6 @@ void createHostVulkan(HostVulkan& host) {
     v12.shaderOutputLayer = VK_TRUE;
     VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
     features.pNext = &v12;
-    features.features.imageCubeArray = VK_TRUE;
     features.features.depthClamp = VK_TRUE;
     VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
     dci.pNext = &features;

@@ -84,7 +84,11 @@ struct Env {
 Env& env() {
     static Env e;
     if (!e.ctx) {
-        auto ctx = VulkanContext::create({});
+        // The floor's cube-map lookups (shaders/floor_shade.*) need cube-map array views, which
+        // irad itself does not use (it samples its maps as a 2D array).
+        VkPhysicalDeviceFeatures cubeArrays{};
+        cubeArrays.imageCubeArray = VK_TRUE;
+        auto ctx = VulkanContext::create({}, cubeArrays);
         if (!ctx) fail(ctx.message());
         e.ctx = std::move(*ctx);
         auto r = Renderer::create();

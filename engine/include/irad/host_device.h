@@ -4,8 +4,7 @@
 // - The host keeps ownership: irad never destroys the instance, device or queue, and the host
 //   must keep them alive until the irad::Renderer made on them is destroyed.
 // - The device must be Vulkan 1.2 with these features enabled at vkCreateDevice:
-//   VkPhysicalDeviceVulkan12Features::shaderOutputLayer, VkPhysicalDeviceFeatures::imageCubeArray
-//   and VkPhysicalDeviceFeatures::depthClamp
+//   VkPhysicalDeviceVulkan12Features::shaderOutputLayer and VkPhysicalDeviceFeatures::depthClamp
 //   (irad checks that the physical device supports them; it cannot see what was enabled).
 // - queueFamily must support graphics and compute; irad submits to `queue` from the thread
 //   that calls Renderer::render and waits on its own fence before returning, so no irad work is

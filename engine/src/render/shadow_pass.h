@@ -1,4 +1,4 @@
-// Cube shadow maps for one batch of VPLs: a D32 cube-map array with a slot (6 layers) per
+// Cube shadow maps for one batch of VPLs: a D32 2D-array image with a slot (6 layers) per
 // VPL, filled by layered render passes of a few slots each, whose draws are instanced once per
 // (VPL, face); the vertex shader derives each face's projection from the VPL record and culls
 // unneeded faces. Several small render passes, rather than one for the batch, let lavapipe

@@ -23,8 +23,20 @@ const char* vkResultName(VkResult result) {
     }
 }
 
-// What irad needs of a device, checked before it is chosen.
-static std::string missingRequirement(VkPhysicalDevice device) {
+// Whether `have` has every feature `wanted` asks for (VkPhysicalDeviceFeatures is VkBool32s only).
+static bool hasFeatures(const VkPhysicalDeviceFeatures& have, const VkPhysicalDeviceFeatures& wanted) {
+    constexpr size_t count = sizeof(VkPhysicalDeviceFeatures) / sizeof(VkBool32);
+    static_assert(count * sizeof(VkBool32) == sizeof(VkPhysicalDeviceFeatures));
+    VkBool32 h[count], w[count];
+    std::memcpy(h, &have, sizeof(have));
+    std::memcpy(w, &wanted, sizeof(wanted));
+    for (size_t i = 0; i < count; ++i)
+        if (w[i] && !h[i]) return false;
+    return true;
+}
+
+// What irad needs of a device (and what the caller asked for beside it), checked before it is chosen.
+static std::string missingRequirement(VkPhysicalDevice device, const VkPhysicalDeviceFeatures& extraFeatures = {}) {
     VkPhysicalDeviceProperties props;
     vkGetPhysicalDeviceProperties(device, &props);
     if (props.apiVersion < VK_API_VERSION_1_2) return "Vulkan 1.2";
@@ -33,17 +45,18 @@ static std::string missingRequirement(VkPhysicalDevice device) {
     f.pNext = &f12;
     vkGetPhysicalDeviceFeatures2(device, &f);
     if (!f12.shaderOutputLayer) return "shaderOutputLayer (cube faces are layered from the vertex shader)";
-    if (!f.features.imageCubeArray) return "imageCubeArray";
     if (!f.features.depthClamp) return "depthClamp (shadow maps keep occluders nearer than their near plane)";
+    if (!hasFeatures(f.features, extraFeatures)) return "a feature the caller asked for beside irad's own";
     return {};
 }
 
-Result<std::unique_ptr<VulkanContext>> VulkanContext::create(const DeviceOptions& options) {
+Result<std::unique_ptr<VulkanContext>> VulkanContext::create(const DeviceOptions& options,
+                                                             const VkPhysicalDeviceFeatures& extraFeatures) {
     if (Status s = loadGlobalVulkanFunctions(systemInstanceProcAddr()); !s) return s;
     std::unique_ptr<VulkanContext> ctx(new VulkanContext());
     if (Status s = ctx->createInstance(options.validation); !s) return s;
-    if (Status s = ctx->pickDevice(options.preferredDevice); !s) return s;
-    if (Status s = ctx->createDevice(); !s) return s;
+    if (Status s = ctx->pickDevice(options.preferredDevice, extraFeatures); !s) return s;
+    if (Status s = ctx->createDevice(extraFeatures); !s) return s;
     if (Status s = ctx->createCommandObjects(); !s) return s;
     return ctx;
 }
@@ -167,7 +180,7 @@ Status VulkanContext::createInstance(bool validation) {
     return {};
 }
 
-Status VulkanContext::pickDevice(const std::string& preferred) {
+Status VulkanContext::pickDevice(const std::string& preferred, const VkPhysicalDeviceFeatures& extraFeatures) {
     uint32_t count = 0;
     IRAD_VK_TRY(vkEnumeratePhysicalDevices(instance_, &count, nullptr));
     if (count == 0) return Status::failure(ErrorCode::UnsupportedDevice, "no Vulkan device found (Debian: apt-get install mesa-vulkan-drivers)");
@@ -178,7 +191,7 @@ Status VulkanContext::pickDevice(const std::string& preferred) {
         VkPhysicalDeviceProperties props;
         vkGetPhysicalDeviceProperties(d, &props);
         if (!preferred.empty() && std::string(props.deviceName).find(preferred) == std::string::npos) continue;
-        std::string missing = missingRequirement(d);
+        std::string missing = missingRequirement(d, extraFeatures);
         if (!missing.empty()) {
             reasons += std::string(reasons.empty() ? "" : "; ") + props.deviceName + " lacks " + missing;
             continue;
@@ -193,7 +206,7 @@ Status VulkanContext::pickDevice(const std::string& preferred) {
     return Status::failure(ErrorCode::UnsupportedDevice, "no usable Vulkan device: " + reasons);
 }
 
-Status VulkanContext::createDevice() {
+Status VulkanContext::createDevice(const VkPhysicalDeviceFeatures& extraFeatures) {
     uint32_t count = 0;
     vkGetPhysicalDeviceQueueFamilyProperties(physical_, &count, nullptr);
     std::vector<VkQueueFamilyProperties> families(count);
@@ -217,7 +230,7 @@ Status VulkanContext::createDevice() {
     f12.shaderOutputLayer = VK_TRUE;
     VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
     features.pNext = &f12;
-    features.features.imageCubeArray = VK_TRUE;
+    features.features = extraFeatures;
     features.features.depthClamp = VK_TRUE;
     VkDeviceCreateInfo info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
     info.pNext = &features;

@@ -29,8 +29,11 @@ const char* vkResultName(VkResult result);
 
 class VulkanContext {
 public:
-    // Standalone: irad creates (and owns) its own headless instance and device.
-    static Result<std::unique_ptr<VulkanContext>> create(const DeviceOptions& options);
+    // Standalone: irad creates (and owns) its own headless instance and device. extraFeatures:
+    // core features beyond irad's own that the device must support and gets enabled, for a
+    // caller with shaders of its own (tests/bench's cube-map lookups).
+    static Result<std::unique_ptr<VulkanContext>> create(const DeviceOptions& options,
+                                                         const VkPhysicalDeviceFeatures& extraFeatures = {});
     // On the host's instance, device and queue: irad owns only its command pool and fence.
     static Result<std::unique_ptr<VulkanContext>> createOnHost(const HostDevice& host);
     ~VulkanContext();
@@ -56,8 +59,8 @@ public:
 private:
     VulkanContext() = default;
     Status createInstance(bool validation);
-    Status pickDevice(const std::string& preferred);
-    Status createDevice();
+    Status pickDevice(const std::string& preferred, const VkPhysicalDeviceFeatures& extraFeatures);
+    Status createDevice(const VkPhysicalDeviceFeatures& extraFeatures);
     Status createCommandObjects();
     static VKAPI_ATTR VkBool32 VKAPI_CALL onValidationMessage(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
                                                               VkDebugUtilsMessageTypeFlagsEXT type,

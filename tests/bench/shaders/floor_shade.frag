@@ -3,7 +3,8 @@
 // The floor's light pass: Lambert, cos cos / d^2, one shadow-map lookup per light, looped over
 // pc.count lights of a cube-map array; blended ONE/ONE into RGBA32F by the pipeline.
 // Variants (specialisation constants), for the probes:
-//   kLookup 0: texture() on the samplerCubeArray (what irad does);
+//   kLookup 0: texture() on the samplerCubeArray (what irad did before it picked the face
+//           itself and gathered from a 2D array, docs/visibility.md);
 //           1: the face and texel picked by hand, texelFetch() on the same image as a 2D array;
 //           2: no lookup (everything visible): the pass without its shadow test.
 //   kLinear false: the maps hold reversed-Z hardware depth near / ma (ma: distance along the
