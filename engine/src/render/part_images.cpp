@@ -37,46 +37,21 @@ Result<std::unique_ptr<PartReadback>> PartReadback::create(const VulkanContext& 
                                                            const std::array<VkImageView, 4>& gbufferTargets) {
     std::unique_ptr<PartReadback> r(new PartReadback());
     r->ctx_ = &ctx;
-    r->width_ = accumulation.desc().width;
-    r->height_ = accumulation.desc().height;
-    auto pixels = GpuBuffer::create(ctx, VkDeviceSize(r->width_) * r->height_ * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                                    true);
-    if (!pixels) return pixels.status();
-    r->pixels_ = std::move(*pixels);
-    auto sampler = createNearestSampler(ctx);
-    if (!sampler) return sampler.status();
-    r->sampler_ = std::move(*sampler);
-    const VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
-    auto setLayout = createSetLayout(ctx, {{0, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, cs},
-                                           {1, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, cs},
-                                           {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, cs},
-                                           {3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, cs},
-                                           {4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, cs},
-                                           {5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, cs},
-                                           {6, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs}});
-    if (!setLayout) return setLayout.status();
-    r->setLayout_ = std::move(*setLayout);
-    auto layout = createPipelineLayout(ctx, {r->setLayout_.get()}, sizeof(ReadbackPush), cs);
-    if (!layout) return layout.status();
-    r->layout_ = std::move(*layout);
-    auto pipeline = createComputePipeline(ctx, part_readback_comp, sizeof(part_readback_comp), r->layout_.get());
-    if (!pipeline) return pipeline.status();
-    r->pipeline_ = std::move(*pipeline);
-    auto set = createDescriptorSet(ctx, r->setLayout_.get(),
-                                   {{VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 2},
-                                    {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4},
-                                    {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1}});
-    if (!set) return set.status();
-    r->set_ = std::move(*set);
+    // Bindings: 0 the accumulation, 1 the emission, 2-5 the G-buffer, 6 the pixels.
+    auto readout = FrameReadout::create(ctx, accumulation.desc().width, accumulation.desc().height,
+                                        {{0, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
+                                         {1, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
+                                         {6, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}},
+                                        2, gbufferTargets, sizeof(ReadbackPush), part_readback_comp,
+                                        sizeof(part_readback_comp));
+    if (!readout) return readout.status();
+    r->readout_ = std::move(*readout);
+    const VkDescriptorSet set = r->readout_.set();
     VkDescriptorImageInfo storage[2] = {{VK_NULL_HANDLE, accumulation.view(), VK_IMAGE_LAYOUT_GENERAL},
                                         {VK_NULL_HANDLE, emission.view(), VK_IMAGE_LAYOUT_GENERAL}};
-    writeImageDescriptors(ctx, r->set_.set, 0, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, storage, 2);
-    VkDescriptorImageInfo targets[4];
-    for (size_t i = 0; i < 4; ++i)
-        targets[i] = {r->sampler_.get(), gbufferTargets[i], VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    writeImageDescriptors(ctx, r->set_.set, 2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, targets, 4);
-    VkDescriptorBufferInfo buffer{r->pixels_.handle(), 0, VK_WHOLE_SIZE};
-    writeBufferDescriptors(ctx, r->set_.set, 6, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &buffer, 1);
+    writeImageDescriptors(ctx, set, 0, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, storage, 2);
+    VkDescriptorBufferInfo buffer{r->readout_.pixels(), 0, VK_WHOLE_SIZE};
+    writeBufferDescriptors(ctx, set, 6, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &buffer, 1);
     return r;
 }
 
@@ -92,21 +67,10 @@ Result<Image> PartReadback::read(Source source) {
         before.dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
         vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                              VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1, &before, 0, nullptr, 0, nullptr);
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.get());
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.get(), 0, 1, &set_.set, 0, nullptr);
-        ReadbackPush push{width_, height_, uint32_t(source)};
-        vkCmdPushConstants(cmd, layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
-        vkCmdDispatch(cmd, (width_ + 7) / 8, (height_ + 7) / 8, 1);
-        VkMemoryBarrier toHost{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-        toHost.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-        toHost.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-        vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &toHost, 0,
-                             nullptr, 0, nullptr);
+        readout_.record(cmd, ReadbackPush{readout_.width(), readout_.height(), uint32_t(source)});
     });
     if (!s) return s;
-    Image image(width_, height_);
-    std::memcpy(image.rgba.data(), pixels_.mapped(), image.rgba.size() * sizeof(float));
-    return image;
+    return readout_.image();
 }
 
 Result<GpuImage> uploadImage(const VulkanContext& ctx, const Image& image, VkImageUsageFlags usage,

@@ -7,7 +7,7 @@
 #include <memory>
 
 #include "irad/image.h"
-#include "vk/pipeline_builder.h"
+#include "render/frame_readout.h"
 #include "vk/vk_memory.h"
 
 namespace irad {
@@ -32,13 +32,7 @@ public:
 private:
     PartReadback() = default;
     const VulkanContext* ctx_ = nullptr;
-    uint32_t width_ = 0, height_ = 0;
-    GpuBuffer pixels_;
-    OwnedSampler sampler_;
-    OwnedSetLayout setLayout_;
-    OwnedPipelineLayout layout_;
-    OwnedPipeline pipeline_;
-    OwnedDescriptorSet set_;
+    FrameReadout readout_;
     VkCommandBuffer cmd_ = VK_NULL_HANDLE;
 };
 

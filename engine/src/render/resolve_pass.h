@@ -7,8 +7,8 @@
 #include <array>
 
 #include "irad/image.h"
+#include "render/frame_readout.h"
 #include "render/gbuffer_pass.h"
-#include "vk/pipeline_builder.h"
 #include "vk/vk_memory.h"
 
 namespace irad {
@@ -36,13 +36,9 @@ public:
 
 private:
     ResolvePass() = default;
-    uint32_t width_ = 0, height_ = 0, interleave_ = 1;
-    GpuBuffer pixels_, counters_;
-    OwnedSampler sampler_;
-    OwnedSetLayout setLayout_;
-    OwnedPipelineLayout layout_;
-    OwnedPipeline pipeline_;
-    OwnedDescriptorSet set_;
+    uint32_t interleave_ = 1;
+    FrameReadout readout_;
+    GpuBuffer counters_;
 };
 
 }  // namespace irad

@@ -1,5 +1,7 @@
 #include "vk/pipeline_builder.h"
 
+#include <algorithm>
+
 namespace irad {
 
 Result<OwnedShader> createShader(const VulkanContext& ctx, const uint32_t* code, size_t bytes) {
@@ -83,6 +85,16 @@ Result<OwnedSetLayout> createSetLayout(const VulkanContext& ctx, const std::vect
     VkDescriptorSetLayout layout = VK_NULL_HANDLE;
     IRAD_VK_TRY(vkCreateDescriptorSetLayout(ctx.device(), &info, nullptr, &layout));
     return OwnedSetLayout(ctx.device(), layout);
+}
+
+std::vector<VkDescriptorPoolSize> poolSizesOf(const std::vector<BindingDesc>& bindings) {
+    std::vector<VkDescriptorPoolSize> sizes;
+    for (const BindingDesc& d : bindings) {
+        auto same = std::find_if(sizes.begin(), sizes.end(), [&](const VkDescriptorPoolSize& s) { return s.type == d.type; });
+        if (same == sizes.end()) sizes.push_back({d.type, 1});
+        else ++same->descriptorCount;
+    }
+    return sizes;
 }
 
 Result<OwnedPipelineLayout> createPipelineLayout(const VulkanContext& ctx, const std::vector<VkDescriptorSetLayout>& sets,

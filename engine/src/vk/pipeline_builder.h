@@ -75,6 +75,9 @@ struct BindingDesc {
     VkShaderStageFlags stages;
 };
 Result<OwnedSetLayout> createSetLayout(const VulkanContext& ctx, const std::vector<BindingDesc>& bindings);
+// The pool sizes one set of these bindings takes: a count per descriptor type, in the order the
+// types first appear.
+std::vector<VkDescriptorPoolSize> poolSizesOf(const std::vector<BindingDesc>& bindings);
 Result<OwnedPipelineLayout> createPipelineLayout(const VulkanContext& ctx, const std::vector<VkDescriptorSetLayout>& sets,
                                                  uint32_t pushConstantBytes, VkShaderStageFlags pushStages);
 
