@@ -38,158 +38,8 @@ Result<GpuBuffer> upload(const VulkanContext& ctx, const void* data, size_t byte
     return std::move(*b);
 }
 
-struct PipelineDesc {
-    VkShaderModule vs = VK_NULL_HANDLE, fs = VK_NULL_HANDLE;  // fs may be null (depth only)
-    const VkSpecializationInfo* vsSpec = nullptr;
-    const VkSpecializationInfo* fsSpec = nullptr;
-    uint32_t stride = 0;
-    std::vector<VkVertexInputAttributeDescription> attributes;
-    VkPipelineLayout layout = VK_NULL_HANDLE;
-    VkRenderPass renderPass = VK_NULL_HANDLE;
-    uint32_t colorAttachments = 0;
-    bool additive = false, depthTest = false;
-    VkCompareOp depthCompare = VK_COMPARE_OP_LESS;
-};
-
-Result<VkPipeline> makePipeline(const VulkanContext& ctx, const PipelineDesc& d) {
-    VkPipelineShaderStageCreateInfo stages[2]{};
-    stages[0] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
-    stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
-    stages[0].module = d.vs;
-    stages[0].pName = "main";
-    stages[0].pSpecializationInfo = d.vsSpec;
-    stages[1] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
-    stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
-    stages[1].module = d.fs;
-    stages[1].pName = "main";
-    stages[1].pSpecializationInfo = d.fsSpec;
-    VkVertexInputBindingDescription binding{0, d.stride, VK_VERTEX_INPUT_RATE_VERTEX};
-    VkPipelineVertexInputStateCreateInfo vertexInput{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-    if (d.stride) {
-        vertexInput.vertexBindingDescriptionCount = 1;
-        vertexInput.pVertexBindingDescriptions = &binding;
-        vertexInput.vertexAttributeDescriptionCount = uint32_t(d.attributes.size());
-        vertexInput.pVertexAttributeDescriptions = d.attributes.data();
-    }
-    VkPipelineInputAssemblyStateCreateInfo assembly{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
-    assembly.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
-    VkPipelineViewportStateCreateInfo viewport{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
-    viewport.viewportCount = viewport.scissorCount = 1;
-    VkPipelineRasterizationStateCreateInfo raster{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
-    raster.polygonMode = VK_POLYGON_MODE_FILL;
-    raster.cullMode = VK_CULL_MODE_NONE;
-    raster.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
-    raster.lineWidth = 1.0f;
-    VkPipelineMultisampleStateCreateInfo multisample{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
-    multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
-    VkPipelineDepthStencilStateCreateInfo depth{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
-    depth.depthTestEnable = depth.depthWriteEnable = d.depthTest;
-    depth.depthCompareOp = d.depthCompare;
-    std::vector<VkPipelineColorBlendAttachmentState> blends(d.colorAttachments);
-    for (auto& b : blends) {
-        b = {};
-        b.colorWriteMask = 0xF;
-        if (d.additive) {
-            b.blendEnable = VK_TRUE;
-            b.srcColorBlendFactor = b.dstColorBlendFactor = b.srcAlphaBlendFactor = b.dstAlphaBlendFactor =
-                VK_BLEND_FACTOR_ONE;
-            b.colorBlendOp = b.alphaBlendOp = VK_BLEND_OP_ADD;
-        }
-    }
-    VkPipelineColorBlendStateCreateInfo blend{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
-    blend.attachmentCount = uint32_t(blends.size());
-    blend.pAttachments = blends.data();
-    VkDynamicState dynamics[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
-    VkPipelineDynamicStateCreateInfo dynamic{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
-    dynamic.dynamicStateCount = 2;
-    dynamic.pDynamicStates = dynamics;
-    VkGraphicsPipelineCreateInfo info{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
-    info.stageCount = d.fs ? 2 : 1;
-    info.pStages = stages;
-    info.pVertexInputState = &vertexInput;
-    info.pInputAssemblyState = &assembly;
-    info.pViewportState = &viewport;
-    info.pRasterizationState = &raster;
-    info.pMultisampleState = &multisample;
-    info.pDepthStencilState = &depth;
-    info.pColorBlendState = &blend;
-    info.pDynamicState = &dynamic;
-    info.layout = d.layout;
-    info.renderPass = d.renderPass;
-    VkPipeline p = VK_NULL_HANDLE;
-    IRAD_VK_TRY(vkCreateGraphicsPipelines(ctx.device(), VK_NULL_HANDLE, 1, &info, nullptr, &p));
-    return p;
-}
-
-// Colour attachments (loaded when `load`, else cleared) and an optional cleared depth one.
-Result<VkRenderPass> makeRenderPass(const VulkanContext& ctx, const std::vector<VkFormat>& colors, bool load,
-                                    VkImageLayout colorLayout, VkFormat depthFormat, VkImageLayout depthLayout) {
-    std::vector<VkAttachmentDescription> att;
-    std::vector<VkAttachmentReference> refs;
-    for (VkFormat f : colors) {
-        VkAttachmentDescription a{};
-        a.format = f;
-        a.samples = VK_SAMPLE_COUNT_1_BIT;
-        a.loadOp = load ? VK_ATTACHMENT_LOAD_OP_LOAD : VK_ATTACHMENT_LOAD_OP_CLEAR;
-        a.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-        a.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-        a.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-        a.initialLayout = load ? colorLayout : VK_IMAGE_LAYOUT_UNDEFINED;
-        a.finalLayout = colorLayout;
-        refs.push_back({uint32_t(att.size()), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL});
-        att.push_back(a);
-    }
-    VkAttachmentReference depthRef{uint32_t(att.size()), VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
-    if (depthFormat != VK_FORMAT_UNDEFINED) {
-        VkAttachmentDescription a{};
-        a.format = depthFormat;
-        a.samples = VK_SAMPLE_COUNT_1_BIT;
-        a.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-        a.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-        a.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-        a.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-        a.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-        a.finalLayout = depthLayout;
-        att.push_back(a);
-    }
-    VkSubpassDescription sub{};
-    sub.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
-    sub.colorAttachmentCount = uint32_t(refs.size());
-    sub.pColorAttachments = refs.data();
-    sub.pDepthStencilAttachment = depthFormat != VK_FORMAT_UNDEFINED ? &depthRef : nullptr;
-    const VkPipelineStageFlags stages = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT |
-                                        VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT |
-                                        VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
-    const VkAccessFlags access = VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT |
-                                 VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
-                                 VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
-    VkSubpassDependency deps[2]{};
-    deps[0].srcSubpass = VK_SUBPASS_EXTERNAL;
-    deps[0].dstSubpass = 0;
-    deps[0].srcStageMask = VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT | stages;
-    deps[0].srcAccessMask = VK_ACCESS_SHADER_READ_BIT | access;
-    deps[0].dstStageMask = stages;
-    deps[0].dstAccessMask = access;
-    deps[1].srcSubpass = 0;
-    deps[1].dstSubpass = VK_SUBPASS_EXTERNAL;
-    deps[1].srcStageMask = stages;
-    deps[1].srcAccessMask = access;
-    deps[1].dstStageMask = VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT | stages;
-    deps[1].dstAccessMask = VK_ACCESS_SHADER_READ_BIT | access;
-    VkRenderPassCreateInfo info{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
-    info.attachmentCount = uint32_t(att.size());
-    info.pAttachments = att.data();
-    info.subpassCount = 1;
-    info.pSubpasses = &sub;
-    info.dependencyCount = 2;
-    info.pDependencies = deps;
-    VkRenderPass rp = VK_NULL_HANDLE;
-    IRAD_VK_TRY(vkCreateRenderPass(ctx.device(), &info, nullptr, &rp));
-    return rp;
-}
-
-Result<VkFramebuffer> makeFramebuffer(const VulkanContext& ctx, VkRenderPass rp, const std::vector<VkImageView>& views,
-                                      uint32_t w, uint32_t h, uint32_t layers) {
+Result<OwnedFramebuffer> makeFramebuffer(const VulkanContext& ctx, VkRenderPass rp, const std::vector<VkImageView>& views,
+                                         uint32_t w, uint32_t h, uint32_t layers) {
     VkFramebufferCreateInfo fb{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
     fb.renderPass = rp;
     fb.attachmentCount = uint32_t(views.size());
@@ -199,59 +49,19 @@ Result<VkFramebuffer> makeFramebuffer(const VulkanContext& ctx, VkRenderPass rp,
     fb.layers = layers;
     VkFramebuffer f = VK_NULL_HANDLE;
     IRAD_VK_TRY(vkCreateFramebuffer(ctx.device(), &fb, nullptr, &f));
-    return f;
+    return OwnedFramebuffer(ctx.device(), f);
 }
 
-struct Binding {
-    uint32_t binding;
-    VkDescriptorType type;
-    VkShaderStageFlags stages;
-};
-
-// A set layout, a pool holding one set of it, and the set.
-Status makeSet(GpuWork& work, const std::vector<Binding>& bindings, VkDescriptorSetLayout& layout,
-               VkDescriptorSet& set) {
-    VkDevice dev = work.ctx().device();
-    std::vector<VkDescriptorSetLayoutBinding> b;
-    std::vector<VkDescriptorPoolSize> sizes;
-    for (const Binding& x : bindings) {
-        b.push_back({x.binding, x.type, 1, x.stages, nullptr});
-        sizes.push_back({x.type, 1});
-    }
-    VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    li.bindingCount = uint32_t(b.size());
-    li.pBindings = b.data();
-    IRAD_VK_TRY(vkCreateDescriptorSetLayout(dev, &li, nullptr, &layout));
-    VkDescriptorSetLayout l = layout;
-    work.own([dev, l] { vkDestroyDescriptorSetLayout(dev, l, nullptr); });
-    VkDescriptorPoolCreateInfo pi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    pi.maxSets = 1;
-    pi.poolSizeCount = uint32_t(sizes.size());
-    pi.pPoolSizes = sizes.data();
-    VkDescriptorPool pool;
-    IRAD_VK_TRY(vkCreateDescriptorPool(dev, &pi, nullptr, &pool));
-    work.own([dev, pool] { vkDestroyDescriptorPool(dev, pool, nullptr); });
-    VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-    ai.descriptorPool = pool;
-    ai.descriptorSetCount = 1;
-    ai.pSetLayouts = &layout;
-    IRAD_VK_TRY(vkAllocateDescriptorSets(dev, &ai, &set));
+// A set layout of `bindings` and one set of it, in a pool of its own.
+Status makeSet(const VulkanContext& ctx, const std::vector<BindingDesc>& bindings, OwnedSetLayout& layout,
+               OwnedDescriptorSet& set) {
+    auto l = createSetLayout(ctx, bindings);
+    if (!l) return l.status();
+    auto s = createDescriptorSet(ctx, l->get(), poolSizesOf(bindings));
+    if (!s) return s.status();
+    layout = std::move(*l);
+    set = std::move(*s);
     return {};
-}
-
-Result<VkPipelineLayout> makeLayout(GpuWork& work, VkDescriptorSetLayout set, uint32_t pushBytes,
-                                    VkShaderStageFlags pushStages) {
-    VkDevice dev = work.ctx().device();
-    VkPushConstantRange range{pushStages, 0, pushBytes};
-    VkPipelineLayoutCreateInfo info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-    info.setLayoutCount = set ? 1 : 0;
-    info.pSetLayouts = &set;
-    info.pushConstantRangeCount = 1;
-    info.pPushConstantRanges = &range;
-    VkPipelineLayout layout;
-    IRAD_VK_TRY(vkCreatePipelineLayout(dev, &info, nullptr, &layout));
-    work.own([dev, layout] { vkDestroyPipelineLayout(dev, layout, nullptr); });
-    return layout;
 }
 
 void setViewport(VkCommandBuffer cmd, uint32_t w, uint32_t h) {
@@ -275,7 +85,6 @@ double processCpuSeconds() {
 GpuWork::~GpuWork() {
     VkDevice dev = ctx_.device();
     vkDeviceWaitIdle(dev);
-    for (auto it = destroy_.rbegin(); it != destroy_.rend(); ++it) (*it)();
     if (pool_) vkDestroyQueryPool(dev, pool_, nullptr);
     if (cmd_) vkFreeCommandBuffers(dev, ctx_.commandPool(), 1, &cmd_);
 }
@@ -291,17 +100,6 @@ Status GpuWork::init() {
     qp.queryCount = 2 * kMaxReps;
     IRAD_VK_TRY(vkCreateQueryPool(ctx_.device(), &qp, nullptr, &pool_));
     return {};
-}
-
-Result<VkShaderModule> GpuWork::shader(const uint32_t* code, size_t bytes) {
-    VkShaderModuleCreateInfo info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-    info.codeSize = bytes;
-    info.pCode = code;
-    VkShaderModule m;
-    IRAD_VK_TRY(vkCreateShaderModule(ctx_.device(), &info, nullptr, &m));
-    VkDevice dev = ctx_.device();
-    own([dev, m] { vkDestroyShaderModule(dev, m, nullptr); });
-    return m;
 }
 
 Status GpuWork::once(const std::function<void(VkCommandBuffer)>& record) {
@@ -420,17 +218,14 @@ Result<std::unique_ptr<FloorShadows>> FloorShadows::create(const VulkanContext& 
     if (!cube) return cube.status();
     f->cubeView_ = *cube;
 
-    auto rp = makeRenderPass(ctx, {}, false, VK_IMAGE_LAYOUT_UNDEFINED, VK_FORMAT_D32_SFLOAT,
-                             VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    auto rp = createRenderPass(ctx, {}, VK_FORMAT_D32_SFLOAT, VK_IMAGE_LAYOUT_UNDEFINED,
+                               VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     if (!rp) return rp.status();
-    f->renderPass_ = *rp;
-    VkRenderPass rph = *rp;
-    f->work_.own([dev, rph] { vkDestroyRenderPass(dev, rph, nullptr); });
+    f->renderPass_ = std::move(*rp);
+    const VkRenderPass rph = f->renderPass_.get();
     auto layered = makeFramebuffer(ctx, rph, {f->depth_.view()}, resolution, resolution, 6 * cubes);
     if (!layered) return layered.status();
-    f->layered_ = *layered;
-    VkFramebuffer lf = *layered;
-    f->work_.own([dev, lf] { vkDestroyFramebuffer(dev, lf, nullptr); });
+    f->layered_ = std::move(*layered);
     for (uint32_t c = 0; c < cubes; ++c) {
         VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
         vi.image = f->depth_.handle();
@@ -439,77 +234,61 @@ Result<std::unique_ptr<FloorShadows>> FloorShadows::create(const VulkanContext& 
         vi.subresourceRange = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 6 * c, 6};
         VkImageView view;
         IRAD_VK_TRY(vkCreateImageView(dev, &vi, nullptr, &view));
-        f->work_.own([dev, view] { vkDestroyImageView(dev, view, nullptr); });
+        f->cubeLayers_.emplace_back(dev, view);
         auto one = makeFramebuffer(ctx, rph, {view}, resolution, resolution, 6);
         if (!one) return one.status();
-        VkFramebuffer of = *one;
-        f->work_.own([dev, of] { vkDestroyFramebuffer(dev, of, nullptr); });
-        f->perCube_.push_back(of);
+        f->perCube_.push_back(std::move(*one));
     }
 
     const VkShaderStageFlags both = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
-    if (Status s = makeSet(f->work_, {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, both}, {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, both}},
+    if (Status s = makeSet(ctx, {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, both}, {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, both}},
                            f->setLayout_, f->set_);
         !s)
         return s;
     VkDescriptorBufferInfo infos[2] = {{f->faces_.handle(), 0, VK_WHOLE_SIZE}, {f->centres_.handle(), 0, VK_WHOLE_SIZE}};
-    VkWriteDescriptorSet writes[2]{};
-    for (uint32_t w = 0; w < 2; ++w) {
-        writes[w] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-        writes[w].dstSet = f->set_;
-        writes[w].dstBinding = w;
-        writes[w].descriptorCount = 1;
-        writes[w].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-        writes[w].pBufferInfo = &infos[w];
-    }
-    vkUpdateDescriptorSets(dev, 2, writes, 0, nullptr);
-    auto layout = makeLayout(f->work_, f->setLayout_, 8, VK_SHADER_STAGE_VERTEX_BIT);
+    writeBufferDescriptors(ctx, f->set_.set, 0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, infos, 2);
+    auto layout = createPipelineLayout(ctx, {f->setLayout_.get()}, 8, VK_SHADER_STAGE_VERTEX_BIT);
     if (!layout) return layout.status();
-    f->layout_ = *layout;
-    auto vs = f->work_.shader(floor_shadow_vert, sizeof(floor_shadow_vert));
-    auto fs = f->work_.shader(floor_shadow_linear_frag, sizeof(floor_shadow_linear_frag));
+    f->layout_ = std::move(*layout);
+    auto vs = createShader(ctx, floor_shadow_vert, sizeof(floor_shadow_vert));
+    auto fs = createShader(ctx, floor_shadow_linear_frag, sizeof(floor_shadow_linear_frag));
     if (!vs) return vs.status();
     if (!fs) return fs.status();
-    f->vs_ = *vs;
-    f->linearFs_ = *fs;
+    f->vs_ = std::move(*vs);
+    f->linearFs_ = std::move(*fs);
     // Fill the maps once (reversed-Z hardware depth, what the light pass decodes).
     Variant fill;
     if (auto r = f->run(fill, cubes, 1); !r) return r.status();
     return f;
 }
 
-FloorShadows::~FloorShadows() {
-    VkDevice dev = work_.ctx().device();
-    vkDeviceWaitIdle(dev);
-    for (auto& p : pipelines_) vkDestroyPipeline(dev, p.second, nullptr);
-}
+FloorShadows::~FloorShadows() { vkDeviceWaitIdle(work_.ctx().device()); }
 
 Result<VkPipeline> FloorShadows::pipeline(const Variant& v) {
     int key = v.faces | (v.cullLast ? 16 : 0) | (v.linearDepth ? 32 : 0);
     for (auto& p : pipelines_)
-        if (p.first == key) return p.second;
+        if (p.first == key) return p.second.get();
     struct {
         int32_t faces;
         VkBool32 cull;
     } spec{v.faces, v.cullLast ? VK_TRUE : VK_FALSE};
     VkSpecializationMapEntry entries[2] = {{0, 0, 4}, {1, 4, 4}};
     VkSpecializationInfo si{2, entries, sizeof(spec), &spec};
-    PipelineDesc d;
-    d.vs = vs_;
-    d.fs = v.linearDepth ? linearFs_ : VK_NULL_HANDLE;
-    d.vsSpec = &si;
-    d.stride = sizeof(glm::vec3);
-    d.attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0}};
-    d.layout = layout_;
-    d.renderPass = renderPass_;
+    GraphicsPipelineDesc d;
+    d.vertex = vs_.get();
+    d.fragment = v.linearDepth ? linearFs_.get() : VK_NULL_HANDLE;
+    d.vertexSpecialization = &si;
+    d.vertexInput = {sizeof(glm::vec3), {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0}}};
+    d.layout = layout_.get();
+    d.renderPass = renderPass_.get();
     d.depthTest = true;
     // irad's linear encoding keeps the nearest distance (LESS, cleared to 1); reversed Z the
     // largest near / ma (GREATER, cleared to 0).
     d.depthCompare = v.linearDepth ? VK_COMPARE_OP_LESS : VK_COMPARE_OP_GREATER;
-    auto p = makePipeline(work_.ctx(), d);
+    auto p = createGraphicsPipeline(work_.ctx(), d);
     if (!p) return p.status();
-    pipelines_.push_back({key, *p});
-    return *p;
+    pipelines_.emplace_back(key, std::move(*p));
+    return pipelines_.back().second.get();
 }
 
 Result<GpuTiming> FloorShadows::run(const Variant& v, uint32_t cubes, uint32_t reps) {
@@ -521,7 +300,7 @@ Result<GpuTiming> FloorShadows::run(const Variant& v, uint32_t cubes, uint32_t r
         VkClearValue clear{};
         clear.depthStencil.depth = v.linearDepth ? 1.0f : 0.0f;
         VkRenderPassBeginInfo begin{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
-        begin.renderPass = renderPass_;
+        begin.renderPass = renderPass_.get();
         begin.framebuffer = fb;
         begin.renderArea = {{0, 0}, {resolution_, resolution_}};
         begin.clearValueCount = 1;
@@ -529,9 +308,9 @@ Result<GpuTiming> FloorShadows::run(const Variant& v, uint32_t cubes, uint32_t r
         vkCmdBeginRenderPass(cmd, &begin, VK_SUBPASS_CONTENTS_INLINE);
         setViewport(cmd, resolution_, resolution_);
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, 0, 1, &set_, 0, nullptr);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &set_.set, 0, nullptr);
         uint32_t push[2] = {first, layerCube};
-        vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_VERTEX_BIT, 0, 8, push);
+        vkCmdPushConstants(cmd, layout_.get(), VK_SHADER_STAGE_VERTEX_BIT, 0, 8, push);
         VkDeviceSize offset = 0;
         VkBuffer vb = vertices_.handle();
         vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
@@ -541,9 +320,9 @@ Result<GpuTiming> FloorShadows::run(const Variant& v, uint32_t cubes, uint32_t r
     };
     return work_.time(reps, [&](VkCommandBuffer cmd, uint32_t) {
         if (v.perCube)
-            for (uint32_t c = 0; c < cubes; ++c) pass(cmd, perCube_[c], c, 1, c);
+            for (uint32_t c = 0; c < cubes; ++c) pass(cmd, perCube_[c].get(), c, 1, c);
         else
-            pass(cmd, layered_, 0, cubes, 0);
+            pass(cmd, layered_.get(), 0, cubes, 0);
     });
 }
 
@@ -558,7 +337,6 @@ Result<std::unique_ptr<FloorShading>> FloorShading::create(const VulkanContext& 
     f->width_ = width;
     f->height_ = height;
     f->clipFromWorld_ = clipFromWorld;
-    VkDevice dev = ctx.device();
 
     std::vector<float> interleaved;
     interleaved.reserve(soup.positions.size() * 9);
@@ -645,39 +423,28 @@ Result<std::unique_ptr<FloorShading>> FloorShading::create(const VulkanContext& 
     if (!acc) return acc.status();
     f->accumulation_ = std::move(*acc);
 
-    auto grp = makeRenderPass(ctx, {formats, formats + 3}, false, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                              VK_FORMAT_D32_SFLOAT, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL);
+    auto grp = createRenderPass(ctx, {formats, formats + 3}, VK_FORMAT_D32_SFLOAT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                                VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL);
     if (!grp) return grp.status();
-    f->gbufferPass_ = *grp;
-    VkRenderPass g = *grp;
-    f->work_.own([dev, g] { vkDestroyRenderPass(dev, g, nullptr); });
-    auto lrp = makeRenderPass(ctx, {VK_FORMAT_R32G32B32A32_SFLOAT}, true, VK_IMAGE_LAYOUT_GENERAL,
-                              VK_FORMAT_UNDEFINED, VK_IMAGE_LAYOUT_UNDEFINED);
+    f->gbufferPass_ = std::move(*grp);
+    auto lrp = createRenderPass(ctx, {VK_FORMAT_R32G32B32A32_SFLOAT}, VK_FORMAT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL,
+                                VK_IMAGE_LAYOUT_UNDEFINED, true);
     if (!lrp) return lrp.status();
-    f->lightPass_ = *lrp;
-    VkRenderPass l = *lrp;
-    f->work_.own([dev, l] { vkDestroyRenderPass(dev, l, nullptr); });
-    auto gfb = makeFramebuffer(ctx, g, gviews, width, height, 1);
+    f->lightPass_ = std::move(*lrp);
+    auto gfb = makeFramebuffer(ctx, f->gbufferPass_.get(), gviews, width, height, 1);
     if (!gfb) return gfb.status();
-    f->gbufferFb_ = *gfb;
-    VkFramebuffer gf = *gfb;
-    f->work_.own([dev, gf] { vkDestroyFramebuffer(dev, gf, nullptr); });
-    auto lfb = makeFramebuffer(ctx, l, {f->accumulation_.view()}, width, height, 1);
+    f->gbufferFb_ = std::move(*gfb);
+    auto lfb = makeFramebuffer(ctx, f->lightPass_.get(), {f->accumulation_.view()}, width, height, 1);
     if (!lfb) return lfb.status();
-    f->lightFb_ = *lfb;
-    VkFramebuffer lf = *lfb;
-    f->work_.own([dev, lf] { vkDestroyFramebuffer(dev, lf, nullptr); });
+    f->lightFb_ = std::move(*lfb);
 
-    VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
-    si.magFilter = si.minFilter = VK_FILTER_NEAREST;
-    si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
-    si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-    IRAD_VK_TRY(vkCreateSampler(dev, &si, nullptr, &f->sampler_));
-    VkSampler smp = f->sampler_;
-    f->work_.own([dev, smp] { vkDestroySampler(dev, smp, nullptr); });
+    auto sampler = createNearestSampler(ctx);
+    if (!sampler) return sampler.status();
+    f->sampler_ = std::move(*sampler);
+    const VkSampler smp = f->sampler_.get();
 
     const VkShaderStageFlags stages = VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
-    if (Status s = makeSet(f->work_,
+    if (Status s = makeSet(ctx,
                            {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, stages},
                             {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, stages},
                             {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, stages},
@@ -690,65 +457,52 @@ Result<std::unique_ptr<FloorShading>> FloorShading::create(const VulkanContext& 
                            f->setLayout_, f->set_);
         !s)
         return s;
-    VkDescriptorImageInfo images[9];
-    for (int t = 0; t < 3; ++t) images[t] = {smp, f->targets_[t].view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    images[3] = {smp, shadows.cubeArrayView(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    images[5] = {smp, shadows.layerArrayView(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    images[8] = {VK_NULL_HANDLE, f->accumulation_.view(), VK_IMAGE_LAYOUT_GENERAL};
-    VkDescriptorBufferInfo buffers[9];
-    buffers[4] = buffers[6] = {f->lightBuffer_.handle(), 0, VK_WHOLE_SIZE};
-    buffers[7] = {f->packedLights_.handle(), 0, VK_WHOLE_SIZE};
-    VkWriteDescriptorSet writes[9]{};
-    for (uint32_t w = 0; w < 9; ++w) {
-        writes[w] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-        writes[w].dstSet = f->set_;
-        writes[w].dstBinding = w;
-        writes[w].descriptorCount = 1;
-        const bool buffer = w == 4 || w == 6 || w == 7;
-        writes[w].descriptorType = w == 4   ? VK_DESCRIPTOR_TYPE_STORAGE_BUFFER
-                                   : buffer ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER
-                                   : w == 8 ? VK_DESCRIPTOR_TYPE_STORAGE_IMAGE
-                                            : VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-        if (buffer) writes[w].pBufferInfo = &buffers[w];
-        else writes[w].pImageInfo = &images[w];
-    }
-    vkUpdateDescriptorSets(dev, 9, writes, 0, nullptr);
+    const VkDescriptorSet set = f->set_.set;
+    VkDescriptorImageInfo sampled[4];  // bindings 0-2: the G-buffer; 3: the cube-map array
+    for (int t = 0; t < 3; ++t) sampled[t] = {smp, f->targets_[t].view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    sampled[3] = {smp, shadows.cubeArrayView(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    writeImageDescriptors(ctx, set, 0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, sampled, 4);
+    VkDescriptorBufferInfo storageLights{f->lightBuffer_.handle(), 0, VK_WHOLE_SIZE};
+    writeBufferDescriptors(ctx, set, 4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &storageLights, 1);
+    VkDescriptorImageInfo layers{smp, shadows.layerArrayView(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    writeImageDescriptors(ctx, set, 5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &layers, 1);
+    VkDescriptorBufferInfo uniformLights[2] = {{f->lightBuffer_.handle(), 0, VK_WHOLE_SIZE},
+                                               {f->packedLights_.handle(), 0, VK_WHOLE_SIZE}};
+    writeBufferDescriptors(ctx, set, 6, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, uniformLights, 2);
+    VkDescriptorImageInfo accumulation{VK_NULL_HANDLE, f->accumulation_.view(), VK_IMAGE_LAYOUT_GENERAL};
+    writeImageDescriptors(ctx, set, 8, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, &accumulation, 1);
     f->shadowResolution_ = shadows.resolution();
 
-    auto gl = makeLayout(f->work_, VK_NULL_HANDLE, sizeof(glm::mat4), VK_SHADER_STAGE_VERTEX_BIT);
+    auto gl = createPipelineLayout(ctx, {}, sizeof(glm::mat4), VK_SHADER_STAGE_VERTEX_BIT);
     if (!gl) return gl.status();
-    f->gbufferLayout_ = *gl;
-    auto ll = makeLayout(f->work_, f->setLayout_, 20, stages);
+    f->gbufferLayout_ = std::move(*gl);
+    auto ll = createPipelineLayout(ctx, {f->setLayout_.get()}, 20, stages);
     if (!ll) return ll.status();
-    f->lightLayout_ = *ll;
+    f->lightLayout_ = std::move(*ll);
 
-    auto gvs = f->work_.shader(floor_gbuffer_vert, sizeof(floor_gbuffer_vert));
-    auto gfs = f->work_.shader(floor_gbuffer_frag, sizeof(floor_gbuffer_frag));
-    auto fvs = f->work_.shader(floor_fullscreen_vert, sizeof(floor_fullscreen_vert));
-    auto sfs = f->work_.shader(floor_shade_frag, sizeof(floor_shade_frag));
-    auto scs = f->work_.shader(floor_shade_comp, sizeof(floor_shade_comp));
-    for (auto* r : {&gvs, &gfs, &fvs, &sfs, &scs})
+    auto gvs = createShader(ctx, floor_gbuffer_vert, sizeof(floor_gbuffer_vert));
+    auto gfs = createShader(ctx, floor_gbuffer_frag, sizeof(floor_gbuffer_frag));
+    auto fvs = createShader(ctx, floor_fullscreen_vert, sizeof(floor_fullscreen_vert));
+    auto sfs = createShader(ctx, floor_shade_frag, sizeof(floor_shade_frag));
+    for (auto* r : {&gvs, &gfs, &fvs, &sfs})
         if (!*r) return r->status();
-    PipelineDesc gd;
-    gd.vs = *gvs;
-    gd.fs = *gfs;
-    gd.stride = 9 * sizeof(float);
-    gd.attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
-                     {1, 0, VK_FORMAT_R32G32B32_SFLOAT, 12},
-                     {2, 0, VK_FORMAT_R32G32B32_SFLOAT, 24}};
-    gd.layout = f->gbufferLayout_;
-    gd.renderPass = g;
+    GraphicsPipelineDesc gd;
+    gd.vertex = gvs->get();
+    gd.fragment = gfs->get();
+    gd.vertexInput = {9 * sizeof(float),
+                      {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
+                       {1, 0, VK_FORMAT_R32G32B32_SFLOAT, 12},
+                       {2, 0, VK_FORMAT_R32G32B32_SFLOAT, 24}}};
+    gd.layout = f->gbufferLayout_.get();
+    gd.renderPass = f->gbufferPass_.get();
     gd.colorAttachments = 3;
     gd.depthTest = true;
     gd.depthCompare = VK_COMPARE_OP_GREATER;  // reversed Z, as irad's camera
-    auto gp = makePipeline(ctx, gd);
+    auto gp = createGraphicsPipeline(ctx, gd);
     if (!gp) return gp.status();
-    f->gbufferPipeline_ = *gp;
-    VkPipeline gpp = *gp;
-    f->work_.own([dev, gpp] { vkDestroyPipeline(dev, gpp, nullptr); });
-    f->lightVs_ = *fvs;
-    f->lightFs_ = *sfs;
-    f->lightCs_ = *scs;
+    f->gbufferPipeline_ = std::move(*gp);
+    f->lightVs_ = std::move(*fvs);
+    f->lightFs_ = std::move(*sfs);
     if (auto lp = f->lightPipeline({}, f->lights_); !lp) return lp.status();
 
     // The accumulation starts cleared in GENERAL; the G-buffer is filled once.
@@ -771,11 +525,7 @@ Result<std::unique_ptr<FloorShading>> FloorShading::create(const VulkanContext& 
     return f;
 }
 
-FloorShading::~FloorShading() {
-    VkDevice dev = work_.ctx().device();
-    vkDeviceWaitIdle(dev);
-    for (auto& p : lightPipelines_) vkDestroyPipeline(dev, p.second, nullptr);
-}
+FloorShading::~FloorShading() { vkDeviceWaitIdle(work_.ctx().device()); }
 
 const char* formulationName(LightFormulation f) {
     switch (f) {
@@ -794,40 +544,30 @@ Result<VkPipeline> FloorShading::lightPipeline(LightVariant v, uint32_t lights) 
     const bool unrolled = v.formulation == LightFormulation::Unrolled;
     int key = v.lookup | (v.linear ? 4 : 0) | int(v.formulation) << 3 | int(unrolled ? lights : 0) << 6;
     for (auto& p : lightPipelines_)
-        if (p.first == key) return p.second;
-    VkPipeline pipeline = VK_NULL_HANDLE;
-    if (v.formulation == LightFormulation::Compute) {
-        if (v.lookup != 0 || v.linear) return Status::failure("the compute light pass has the default lookup only");
-        VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-        info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
-        info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-        info.stage.module = lightCs_;
-        info.stage.pName = "main";
-        info.layout = lightLayout_;
-        IRAD_VK_TRY(vkCreateComputePipelines(work_.ctx().device(), VK_NULL_HANDLE, 1, &info, nullptr, &pipeline));
-    } else {
-        struct {
-            int32_t lookup;
-            VkBool32 linear;
-            int32_t formulation;
-            uint32_t count;
-        } spec{v.lookup, v.linear ? VK_TRUE : VK_FALSE, int32_t(v.formulation), lights};
-        VkSpecializationMapEntry entries[4] = {{0, 0, 4}, {1, 4, 4}, {2, 8, 4}, {3, 12, 4}};
-        VkSpecializationInfo si{4, entries, sizeof(spec), &spec};
-        PipelineDesc ld;
-        ld.vs = lightVs_;
-        ld.fs = lightFs_;
-        ld.layout = lightLayout_;
-        ld.renderPass = lightPass_;
-        ld.colorAttachments = 1;
-        ld.additive = true;
-        ld.fsSpec = &si;
-        auto lp = makePipeline(work_.ctx(), ld);
-        if (!lp) return lp.status();
-        pipeline = *lp;
-    }
-    lightPipelines_.push_back({key, pipeline});
-    return pipeline;
+        if (p.first == key) return p.second.get();
+    const bool compute = v.formulation == LightFormulation::Compute;
+    if (compute && (v.lookup != 0 || v.linear)) return Status::failure("the compute light pass has the default lookup only");
+    struct {
+        int32_t lookup;
+        VkBool32 linear;
+        int32_t formulation;
+        uint32_t count;
+    } spec{v.lookup, v.linear ? VK_TRUE : VK_FALSE, int32_t(v.formulation), lights};
+    VkSpecializationMapEntry entries[4] = {{0, 0, 4}, {1, 4, 4}, {2, 8, 4}, {3, 12, 4}};
+    VkSpecializationInfo si{4, entries, sizeof(spec), &spec};
+    GraphicsPipelineDesc ld;
+    ld.vertex = lightVs_.get();
+    ld.fragment = lightFs_.get();
+    ld.fragmentSpecialization = &si;
+    ld.layout = lightLayout_.get();
+    ld.renderPass = lightPass_.get();
+    ld.colorAttachments = 1;
+    ld.additiveBlend = true;
+    auto pipeline = compute ? createComputePipeline(work_.ctx(), floor_shade_comp, sizeof(floor_shade_comp), lightLayout_.get())
+                            : createGraphicsPipeline(work_.ctx(), ld);
+    if (!pipeline) return pipeline.status();
+    lightPipelines_.emplace_back(key, std::move(*pipeline));
+    return lightPipelines_.back().second.get();
 }
 
 void FloorShading::recordLights(VkCommandBuffer cmd, VkPipeline pipeline, bool compute, uint32_t base,
@@ -840,8 +580,8 @@ void FloorShading::recordLights(VkCommandBuffer cmd, VkPipeline pipeline, bool c
     const VkShaderStageFlags stages = VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
     if (compute) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, lightLayout_, 0, 1, &set_, 0, nullptr);
-        vkCmdPushConstants(cmd, lightLayout_, stages, 0, sizeof(push), &push);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, lightLayout_.get(), 0, 1, &set_.set, 0, nullptr);
+        vkCmdPushConstants(cmd, lightLayout_.get(), stages, 0, sizeof(push), &push);
         vkCmdDispatch(cmd, (width_ + 7) / 8, (height_ + 7) / 8, 1);
         // The next pass reads and writes the same pixels.
         barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
@@ -849,14 +589,14 @@ void FloorShading::recordLights(VkCommandBuffer cmd, VkPipeline pipeline, bool c
         return;
     }
     VkRenderPassBeginInfo begin{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
-    begin.renderPass = lightPass_;
-    begin.framebuffer = lightFb_;
+    begin.renderPass = lightPass_.get();
+    begin.framebuffer = lightFb_.get();
     begin.renderArea = {{0, 0}, {width_, height_}};
     vkCmdBeginRenderPass(cmd, &begin, VK_SUBPASS_CONTENTS_INLINE);
     setViewport(cmd, width_, height_);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, lightLayout_, 0, 1, &set_, 0, nullptr);
-    vkCmdPushConstants(cmd, lightLayout_, stages, 0, sizeof(push), &push);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, lightLayout_.get(), 0, 1, &set_.set, 0, nullptr);
+    vkCmdPushConstants(cmd, lightLayout_.get(), stages, 0, sizeof(push), &push);
     vkCmdDraw(cmd, 3, 1, 0, 0);
     vkCmdEndRenderPass(cmd);
 }
@@ -865,15 +605,15 @@ Result<GpuTiming> FloorShading::runGBuffer(uint32_t reps) {
     return work_.time(reps, [&](VkCommandBuffer cmd, uint32_t) {
         VkClearValue clears[4]{};  // reversed-Z depth clears to 0
         VkRenderPassBeginInfo begin{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
-        begin.renderPass = gbufferPass_;
-        begin.framebuffer = gbufferFb_;
+        begin.renderPass = gbufferPass_.get();
+        begin.framebuffer = gbufferFb_.get();
         begin.renderArea = {{0, 0}, {width_, height_}};
         begin.clearValueCount = 4;
         begin.pClearValues = clears;
         vkCmdBeginRenderPass(cmd, &begin, VK_SUBPASS_CONTENTS_INLINE);
         setViewport(cmd, width_, height_);
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, gbufferPipeline_);
-        vkCmdPushConstants(cmd, gbufferLayout_, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(glm::mat4), &clipFromWorld_);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, gbufferPipeline_.get());
+        vkCmdPushConstants(cmd, gbufferLayout_.get(), VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(glm::mat4), &clipFromWorld_);
         VkDeviceSize offset = 0;
         VkBuffer vb = vertices_.handle();
         vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);

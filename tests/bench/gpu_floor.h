@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "bench_scenes.h"
+#include "vk/pipeline_builder.h"
 #include "vk/vk_context.h"
 #include "vk/vk_memory.h"
 
@@ -25,8 +26,8 @@ struct GpuTiming {
 // machine shared with other work, the cost measure that their load disturbs least.
 double processCpuSeconds();
 
-// A command buffer, a timestamp pool and the Vulkan objects a floor pass owns (destroyed in
-// reverse order of creation).
+// A command buffer and a timestamp pool. The floor passes own their other Vulkan objects
+// (vk/pipeline_builder.h's owned handles) and wait for the device to go idle before those go.
 class GpuWork {
 public:
     explicit GpuWork(const VulkanContext& ctx) : ctx_(ctx) {}
@@ -39,15 +40,12 @@ public:
     Result<GpuTiming> time(uint32_t reps, const std::function<void(VkCommandBuffer, uint32_t)>& record);
     // Records once, submits, waits (set-up work).
     Status once(const std::function<void(VkCommandBuffer)>& record);
-    void own(std::function<void()> destroy) { destroy_.push_back(std::move(destroy)); }
-    Result<VkShaderModule> shader(const uint32_t* code, size_t bytes);
     const VulkanContext& ctx() const { return ctx_; }
 
 private:
     const VulkanContext& ctx_;
     VkCommandBuffer cmd_ = VK_NULL_HANDLE;
     VkQueryPool pool_ = VK_NULL_HANDLE;
-    std::vector<std::function<void()>> destroy_;
 };
 
 class FloorShadows {
@@ -87,15 +85,16 @@ private:
     uint32_t indexCount_ = 0;
     GpuBuffer vertices_, indices_, faces_, centres_;
     GpuImage depth_;
-    VkImageView cubeView_ = VK_NULL_HANDLE;
-    VkRenderPass renderPass_ = VK_NULL_HANDLE;
-    VkFramebuffer layered_ = VK_NULL_HANDLE;
-    std::vector<VkFramebuffer> perCube_;
-    VkDescriptorSetLayout setLayout_ = VK_NULL_HANDLE;
-    VkPipelineLayout layout_ = VK_NULL_HANDLE;
-    VkDescriptorSet set_ = VK_NULL_HANDLE;
-    VkShaderModule vs_ = VK_NULL_HANDLE, linearFs_ = VK_NULL_HANDLE;
-    std::vector<std::pair<int, VkPipeline>> pipelines_;  // key: faces | cull << 4 | linear << 5
+    VkImageView cubeView_ = VK_NULL_HANDLE;  // owned by depth_
+    OwnedRenderPass renderPass_;
+    OwnedFramebuffer layered_;
+    std::vector<OwnedImageView> cubeLayers_;  // a cube's 6 layers, the attachment of its perCube_
+    std::vector<OwnedFramebuffer> perCube_;
+    OwnedSetLayout setLayout_;
+    OwnedPipelineLayout layout_;
+    OwnedDescriptorSet set_;
+    OwnedShader vs_, linearFs_;
+    std::vector<std::pair<int, OwnedPipeline>> pipelines_;  // key: faces | cull << 4 | linear << 5
 };
 
 // How the light pass gets its lights and runs its loop (shaders/floor_shade.frag, .comp).
@@ -158,8 +157,6 @@ private:
     Result<std::vector<float>> renderAndRead(uint32_t lights, LightVariant v);
     GpuWork work_;
     uint32_t shadowResolution_ = 0;
-    VkShaderModule lightVs_ = VK_NULL_HANDLE, lightFs_ = VK_NULL_HANDLE, lightCs_ = VK_NULL_HANDLE;
-    std::vector<std::pair<int, VkPipeline>> lightPipelines_;
     // Records the light pass: `lights` lights from `base`, one render pass (or dispatch).
     void recordLights(VkCommandBuffer cmd, VkPipeline pipeline, bool compute, uint32_t base, uint32_t lights) const;
     uint32_t width_ = 0, height_ = 0, lights_ = 0, indexCount_ = 0;
@@ -167,13 +164,15 @@ private:
     float nearPlane_ = 0, invFar_ = 1;
     GpuBuffer vertices_, indices_, lightBuffer_, packedLights_;
     GpuImage targets_[3], depth_, accumulation_;
-    VkSampler sampler_ = VK_NULL_HANDLE;
-    VkRenderPass gbufferPass_ = VK_NULL_HANDLE, lightPass_ = VK_NULL_HANDLE;
-    VkFramebuffer gbufferFb_ = VK_NULL_HANDLE, lightFb_ = VK_NULL_HANDLE;
-    VkPipelineLayout gbufferLayout_ = VK_NULL_HANDLE, lightLayout_ = VK_NULL_HANDLE;
-    VkDescriptorSetLayout setLayout_ = VK_NULL_HANDLE;
-    VkDescriptorSet set_ = VK_NULL_HANDLE;
-    VkPipeline gbufferPipeline_ = VK_NULL_HANDLE;
+    OwnedSampler sampler_;
+    OwnedRenderPass gbufferPass_, lightPass_;
+    OwnedFramebuffer gbufferFb_, lightFb_;
+    OwnedPipelineLayout gbufferLayout_, lightLayout_;
+    OwnedSetLayout setLayout_;
+    OwnedDescriptorSet set_;
+    OwnedShader lightVs_, lightFs_;
+    OwnedPipeline gbufferPipeline_;
+    std::vector<std::pair<int, OwnedPipeline>> lightPipelines_;
 };
 
 }  // namespace irad::bench
