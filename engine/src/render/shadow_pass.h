@@ -1,9 +1,10 @@
-// Cube shadow maps for one batch of VPLs: a D32 layer array with a slot (6 layers) per VPL,
-// and beside it the seen surfaces' normals, filled by layered render passes of a few slots each, whose draws are instanced once per
+// Cube shadow maps for one batch of VPLs: a D32 2D-array image with a slot (6 layers) per
+// VPL and beside it the normals of the surfaces its texels see, filled by layered render
+// passes of a few slots each, whose draws are instanced once per
 // (VPL, face); the vertex shader derives each face's projection from the VPL record and culls
 // unneeded faces. Several small render passes, rather than one for the batch, let lavapipe
 // rasterise one while it sets up the next (measured 1.5x on the maps, tests/bench).
-// Owns its image, render pass, framebuffers and pipeline.
+// Owns its images, render pass, framebuffers and pipeline.
 #pragma once
 
 #include "lights/shadow_frame.h"
