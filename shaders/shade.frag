@@ -17,6 +17,8 @@ layout(constant_id = 5) const uint kInterleave = 1u;
 // The shadow maps' texels per side. A cube face's resolution - 2 inner texels span its 90
 // degrees and one more on each side reaches past its edge (cubeFaceSpan, render/shadow_pass.h).
 layout(constant_id = 6) const uint kShadowResolution = 256u;
+// The maps hold the seen surfaces' normals (RenderSettings::shadowNormals, shadow.frag).
+layout(constant_id = 7) const bool kShadowNormals = true;
 
 layout(set = 0, binding = 0) uniform sampler2D gPosition;
 layout(set = 0, binding = 1) uniform sampler2D gNormal;
@@ -131,15 +133,18 @@ float cubeVisibility(GpuVpl v, vec3 x, vec3 n) {
     bvec4 nearer = greaterThan(stored * ma, vec4(pc.nearPlane));
     bvec4 inFront = bvec4(uvec4(greaterThanEqual(toward, vec4(0.0))) |
                           uvec4(greaterThan(pc.nearPlane * toward, stored * planeOffset)));
-    uvec4 packedNormals = textureGather(shadowNormals, vec3((corner + 1.0) / res, 6.0 * float(v.info.y) + face.layer));
-    ivec4 bits = ivec4(packedNormals);
-    vec4 mx = vec4(bitfieldExtract(bits, 0, 10)), my = vec4(bitfieldExtract(bits, 10, 10));
-    vec4 mz = vec4(bitfieldExtract(bits, 20, 10));
-    // (receiver - seen point) . m, times stored: stored (local . m) - near (ray . m).
-    vec4 side = stored * (dot(face.sc, local) * mx + dot(face.tc, local) * my + ma * mz) -
-                pc.nearPlane * (rayS * mx + rayT * my + mz);
-    bvec4 behind = lessThan(side, (0.05 * kNormalScale) * footprint * stored);
-    bvec4 shadows = bvec4(uvec4(nearer) & uvec4(inFront) & uvec4(behind));
+    bvec4 shadows = bvec4(uvec4(nearer) & uvec4(inFront));
+    if (kShadowNormals) {  // else every such texel shadows: the band along concave edges
+        uvec4 packedNormals = textureGather(shadowNormals, vec3((corner + 1.0) / res, 6.0 * float(v.info.y) + face.layer));
+        ivec4 bits = ivec4(packedNormals);
+        vec4 mx = vec4(bitfieldExtract(bits, 0, 10)), my = vec4(bitfieldExtract(bits, 10, 10));
+        vec4 mz = vec4(bitfieldExtract(bits, 20, 10));
+        // (receiver - seen point) . m, times stored: stored (local . m) - near (ray . m).
+        vec4 side = stored * (dot(face.sc, local) * mx + dot(face.tc, local) * my + ma * mz) -
+                    pc.nearPlane * (rayS * mx + rayT * my + mz);
+        bvec4 behind = lessThan(side, (0.05 * kNormalScale) * footprint * stored);
+        shadows = bvec4(uvec4(shadows) & uvec4(behind));
+    }
     return behindBlend || any(shadows) ? 0.0 : 1.0;
 }
 

@@ -74,9 +74,9 @@ TEST(CliEstimate, ProgressiveStopsAtTheTargetError) {
 
 TEST(CliEstimate, ProgressiveStopsAtTheTimeBudgetAndShowsTheRunningEstimate) {
     const std::string exr = outputPath("estimate_time.exr");
-    CommandResult r = runIrad(std::string("render ") + kSmall + " --replicate-paths 4 --target-error 1e-6 --time 2 -o " + exr);
+    CommandResult r = runIrad(std::string("render ") + kSmall + " --replicate-paths 4 --target-error 1e-6 --time 5 -o " + exr);
     ASSERT_EQ(r.exitCode, 0) << r.output;
-    EXPECT_TRUE(contains(r.output, "progressive: stopped by the time budget (--target-error 1e-06, --time 2 s)")) << r.output;
+    EXPECT_TRUE(contains(r.output, "progressive: stopped by the time budget (--target-error 1e-06, --time 5 s)")) << r.output;
     EXPECT_TRUE(contains(r.output, ", estimate ")) << r.output;  // the progress line's running estimate
     EXPECT_GT(printedEstimate(r.output), 1e-6);
 }

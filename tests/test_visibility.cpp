@@ -52,6 +52,7 @@ TEST(Visibility, WalkLeavesNoVplInTheDarkRoom) {
 struct SealedCase {
     VplPlacement placement;
     uint32_t shadowResolution, interleave, paths;
+    bool normals = true;  // RenderSettings::shadowNormals
 };
 
 // Every pixel of the dark room is black: the receivers next to the zero-thickness divider, its
@@ -64,6 +65,7 @@ TEST(Visibility, SealedRoomsDarkRoomIsBlack) {
         {VplPlacement::Light, 32, 1, 256},  {VplPlacement::Light, 256, 1, 256}, {VplPlacement::Light, 512, 1, 256},
         {VplPlacement::View, 64, 1, 256},   {VplPlacement::Prune, 128, 1, 256}, {VplPlacement::Auto, 256, 1, 256},
         {VplPlacement::Light, 64, 4, 256},  {VplPlacement::Light, 128, 1, 1024},
+        {VplPlacement::Light, 64, 1, 256, false}, {VplPlacement::View, 256, 1, 256, false},
     };
     for (const SealedCase& c : cases) {
         RenderSettings s;
@@ -73,11 +75,12 @@ TEST(Visibility, SealedRoomsDarkRoomIsBlack) {
         s.placement = c.placement;
         s.shadowResolution = c.shadowResolution;
         s.interleave = c.interleave;
+        s.shadowNormals = c.normals;
         Image image = test::renderOrFail(scene, s);
         ASSERT_FALSE(image.rgba.empty());
         EXPECT_LE(brightestChannel(image), 1e-6f)
             << placementName(c.placement) << ", shadow-res " << c.shadowResolution << ", interleave " << c.interleave
-            << ", N = " << c.paths << ": light in the dark room";
+            << ", N = " << c.paths << (c.normals ? "" : ", depth-only maps") << ": light in the dark room";
     }
     // The same walls seen from the lit room are lit: the scene is not simply dark.
     RenderSettings lit;
@@ -167,14 +170,19 @@ TEST(Visibility, CornellShadowErrorShrinksWithTheTexel) {
 // T-junctions and corner lines seen from the room the light is in). The oracle shares the
 // render's VPLs, passes and jitters, so the comparison carries no estimator noise: the figure
 // is the maps' bias alone, and the budget is the bound itself. 128 x 128 pixels resolve the
-// band along the box's concave edges; a corner-line test that shadows every receiver near a
-// concave edge (whether or not it lies behind the wall the texel sees) measures 0.035 on the
-// box here and fails.
+// band along the box's concave edges. Depth-only maps (RenderSettings::shadowNormals false),
+// whose corner-line test shadows every receiver near a concave edge, measure 0.035 on the box
+// here, over the budget; with the normals the band is gone and the error is about half
+// (measured 0.019), so they must at least take a third of it away.
 TEST(Visibility, ShadowErrorAtTheDefaultResolutionIsWithinBudget) {
     RenderSettings s;
     s.width = s.height = 128;
     s.paths = 64;
-    EXPECT_LE(visibilityError(cornellBox(), s, RenderSettings{}.shadowResolution), 0.03);
+    const double withNormals = visibilityError(cornellBox(), s, RenderSettings{}.shadowResolution);
+    EXPECT_LE(withNormals, 0.03);
+    RenderSettings depthOnly = s;
+    depthOnly.shadowNormals = false;
+    EXPECT_LE(withNormals, (2.0 / 3.0) * visibilityError(cornellBox(), depthOnly, RenderSettings{}.shadowResolution));
     s.camera = 1;
     EXPECT_LE(visibilityError(sealedRooms(), s, RenderSettings{}.shadowResolution), 0.03);
 }

@@ -140,6 +140,12 @@ CLI::App* addRenderCommand(CLI::App& app, RenderOptions& out) {
          "texels allow (default on); off draws every triangle into every map")
         ->type_name("on|off")
         ->check(satisfying([](const std::string& v) { return v == "on" || v == "off"; }, "on or off"));
+    c->add_option_function<std::string>(
+         "--shadow-normals", [&s](const std::string& v) { s.shadowNormals = v == "on"; },
+         "shadow maps that also hold each texel's surface normal, so that concave edges\n"
+         "are not darkened (default on; docs/visibility.md); off: depth-only maps, faster")
+        ->type_name("on|off")
+        ->check(satisfying([](const std::string& v) { return v == "on" || v == "off"; }, "on or off"));
     c->add_option("--bench-csv", out.benchCsv,
                   "with --target-error E: render the cheapest setting of this 'irad bench'\n"
                   "CSV measured at relRMSE_lit <= E (a fixed N): it sets --paths, --sampler,\n"

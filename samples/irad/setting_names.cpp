@@ -19,6 +19,7 @@ const std::map<std::string, std::string>& optionForSetting() {
         {"RenderSettings::clamp", "--clamp"},
         {"RenderSettings::clampKind", "--clamp-kind"},
         {"RenderSettings::shadowResolution", "--shadow-res"},
+        {"RenderSettings::shadowNormals", "--shadow-normals"},
         {"RenderSettings::camera", "--camera"},
         {"RenderSettings::vplsPerBatch", "--batch"},
         {"RenderSettings::interleave", "--interleave"},

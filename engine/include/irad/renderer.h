@@ -71,6 +71,12 @@ struct RenderSettings {
     // Large meshes' shadows drawn simplified and in chunks, each VPL the levels its texels can
     // show (docs/large-scenes.md); false draws every triangle into every map (to measure it).
     bool shadowLevelsOfDetail = true;
+    // Shadow maps that also hold the normal of the surface each texel sees, which the shadow
+    // test needs to tell a wall across a concave edge from an occluder (docs/visibility.md): on
+    // the Cornell box at 256 texels the maps' error is 0.016 instead of 0.033, for about 1.6x
+    // the render's time on lavapipe. false: depth-only maps, which darken a band about a texel
+    // footprint wide along concave edges.
+    bool shadowNormals = true;
     int camera = 0;  // index into Scene::cameras
     uint32_t vplsPerBatch = 32;  // VPLs shaded per full-screen pass
     // Interleaved sampling (Keller & Heidrich 2001), T = 1 .. 4: each pixel of a T x T tile shades

@@ -68,13 +68,14 @@ Result<std::unique_ptr<ShadingPass>> ShadingPass::create(const VulkanContext& ct
     if (!vs) return vs.status();
     if (!fs) return fs.status();
     const bool specular = gbuffer.specular();
-    // Then the size of the uniform block of the pass's VPL records, the interleave tile side and
-    // the shadow maps' resolution.
-    uint32_t constants[7] = {kinds.surface, kinds.punctual, kinds.directional, specular,
-                             uint32_t(passBytes / sizeof(GpuVpl)), interleave, shadows.resolution()};
-    VkSpecializationMapEntry entries[7] = {{0, 0, 4},  {1, 4, 4},  {2, 8, 4}, {3, 12, 4},
-                                           {4, 16, 4}, {5, 20, 4}, {6, 24, 4}};
-    VkSpecializationInfo specialization{7, entries, sizeof(constants), constants};
+    // Then the size of the uniform block of the pass's VPL records, the interleave tile side, the
+    // shadow maps' resolution and whether they hold normals.
+    uint32_t constants[8] = {kinds.surface, kinds.punctual, kinds.directional, specular,
+                             uint32_t(passBytes / sizeof(GpuVpl)), interleave, shadows.resolution(),
+                             shadows.hasNormals()};
+    VkSpecializationMapEntry entries[8] = {{0, 0, 4},  {1, 4, 4},  {2, 8, 4},  {3, 12, 4},
+                                           {4, 16, 4}, {5, 20, 4}, {6, 24, 4}, {7, 28, 4}};
+    VkSpecializationInfo specialization{8, entries, sizeof(constants), constants};
     GraphicsPipelineDesc pd;
     pd.vertex = vs->get();
     pd.fragment = fs->get();

@@ -34,14 +34,13 @@ Result<OwnedImageView> slotsView(const VulkanContext& ctx, const GpuImage& image
     return OwnedImageView(ctx.device(), view);
 }
 
-// Attachment 0 the normals, 1 the depth (createRenderPass's order).
-Result<OwnedFramebuffer> slotsFramebuffer(const VulkanContext& ctx, VkRenderPass renderPass, VkImageView normals,
-                                          VkImageView depth, uint32_t resolution, uint32_t count) {
-    VkImageView views[2] = {normals, depth};
+// The normals' attachment, if any, then the depth (createRenderPass's order).
+Result<OwnedFramebuffer> slotsFramebuffer(const VulkanContext& ctx, VkRenderPass renderPass,
+                                          const std::vector<VkImageView>& views, uint32_t resolution, uint32_t count) {
     VkFramebufferCreateInfo fb{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
     fb.renderPass = renderPass;
-    fb.attachmentCount = 2;
-    fb.pAttachments = views;
+    fb.attachmentCount = uint32_t(views.size());
+    fb.pAttachments = views.data();
     fb.width = fb.height = resolution;
     fb.layers = 6 * count;
     VkFramebuffer framebuffer;
@@ -53,9 +52,10 @@ Result<OwnedFramebuffer> slotsFramebuffer(const VulkanContext& ctx, VkRenderPass
 
 Result<std::unique_ptr<ShadowPass>> ShadowPass::create(const VulkanContext& ctx, uint32_t resolution, uint32_t slots,
                                                        uint32_t slotsPerRenderPass, VkBuffer vpls,
-                                                       VkDeviceSize passBytes) {
+                                                       VkDeviceSize passBytes, bool normals) {
     std::unique_ptr<ShadowPass> pass(new ShadowPass());
     pass->resolution_ = resolution;
+    pass->hasNormals_ = normals;
     pass->slotsPerRenderPass_ = std::clamp<uint32_t>(slotsPerRenderPass, 1, slots);
     ImageDesc desc;
     desc.format = kDepthFormat;
@@ -67,13 +67,15 @@ Result<std::unique_ptr<ShadowPass>> ShadowPass::create(const VulkanContext& ctx,
     if (!depth) return depth.status();
     pass->depth_ = std::move(*depth);
     desc.format = kNormalFormat;
+    if (!normals) desc.width = desc.height = 1;
     desc.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
     desc.aspect = VK_IMAGE_ASPECT_COLOR_BIT;
-    auto normals = GpuImage::create(ctx, desc);
-    if (!normals) return normals.status();
-    pass->normals_ = std::move(*normals);
+    auto normalImage = GpuImage::create(ctx, desc);
+    if (!normalImage) return normalImage.status();
+    pass->normals_ = std::move(*normalImage);
 
-    auto rp = createRenderPass(ctx, {kNormalFormat}, kDepthFormat, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+    const std::vector<VkFormat> colors = normals ? std::vector<VkFormat>{kNormalFormat} : std::vector<VkFormat>{};
+    auto rp = createRenderPass(ctx, colors, kDepthFormat, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
                                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     if (!rp) return rp.status();
     pass->renderPass_ = std::move(*rp);
@@ -81,12 +83,17 @@ Result<std::unique_ptr<ShadowPass>> ShadowPass::create(const VulkanContext& ctx,
         uint32_t count = std::min(pass->slotsPerRenderPass_, slots - first);
         auto depthView = slotsView(ctx, pass->depth_, kDepthFormat, VK_IMAGE_ASPECT_DEPTH_BIT, first, count);
         if (!depthView) return depthView.status();
-        auto normalView = slotsView(ctx, pass->normals_, kNormalFormat, VK_IMAGE_ASPECT_COLOR_BIT, first, count);
-        if (!normalView) return normalView.status();
-        auto fb = slotsFramebuffer(ctx, pass->renderPass_.get(), normalView->get(), depthView->get(), resolution, count);
+        std::vector<VkImageView> attachments;
+        if (normals) {
+            auto normalView = slotsView(ctx, pass->normals_, kNormalFormat, VK_IMAGE_ASPECT_COLOR_BIT, first, count);
+            if (!normalView) return normalView.status();
+            attachments.push_back(normalView->get());
+            pass->views_.push_back(std::move(*normalView));
+        }
+        attachments.push_back(depthView->get());
+        auto fb = slotsFramebuffer(ctx, pass->renderPass_.get(), attachments, resolution, count);
         if (!fb) return fb.status();
         pass->views_.push_back(std::move(*depthView));
-        pass->views_.push_back(std::move(*normalView));
         pass->framebuffers_.push_back(std::move(*fb));
     }
 
@@ -103,8 +110,10 @@ Result<std::unique_ptr<ShadowPass>> ShadowPass::create(const VulkanContext& ctx,
     if (!fs) return fs.status();
     GraphicsPipelineDesc pd;
     pd.vertex = vs->get();  // the rasteriser writes the depth (shadow.vert)
-    pd.fragment = fs->get();  // and the surface's normal (shadow.frag)
-    pd.colorAttachments = 1;
+    if (normals) {
+        pd.fragment = fs->get();  // and the surface's normal (shadow.frag)
+        pd.colorAttachments = 1;
+    }
     const uint32_t passStride = uint32_t(passBytes / sizeof(GpuVpl));  // the uniform block's records
     VkSpecializationMapEntry strideEntry{0, 0, sizeof(uint32_t)};
     VkSpecializationInfo specialization{1, &strideEntry, sizeof(passStride), &passStride};
@@ -141,12 +150,11 @@ void ShadowPass::recordInitialLayout(VkCommandBuffer cmd) const {
 
 void ShadowPass::record(VkCommandBuffer cmd, const GpuScene& scene, uint32_t vplOffset, uint32_t vplCount,
                         const ShadowFrame& frame, const std::vector<ShadowView>& views, ShadowWork& work) const {
-    VkClearValue clear[2] = {};
-    clear[1].depthStencil.depth = 0.0f;  // nothing drawn: infinitely far (and no normal)
+    VkClearValue clear[2] = {};  // nothing drawn: infinitely far, and no normal
     VkRenderPassBeginInfo begin{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
     begin.renderPass = renderPass_.get();
     begin.renderArea = {{0, 0}, {resolution_, resolution_}};
-    begin.clearValueCount = 2;
+    begin.clearValueCount = hasNormals_ ? 2 : 1;
     begin.pClearValues = clear;
     VkViewport viewport{0, 0, float(resolution_), float(resolution_), 0, 1};
     VkRect2D scissor{{0, 0}, {resolution_, resolution_}};

@@ -24,9 +24,11 @@ class ShadowPass {
 public:
     // vpls: the per-pass VPL records, bound `passBytes` at a time with a dynamic offset.
     // slotsPerRenderPass: the slots each render pass fills (shadowSlotsPerRenderPass).
+    // normals: also render the seen surfaces' normals (RenderSettings::shadowNormals); without
+    // them the normal image is a 1-texel stand-in that keeps the shading pass's binding valid.
     static Result<std::unique_ptr<ShadowPass>> create(const VulkanContext& ctx, uint32_t resolution, uint32_t slots,
                                                       uint32_t slotsPerRenderPass, VkBuffer vpls,
-                                                      VkDeviceSize passBytes);
+                                                      VkDeviceSize passBytes, bool normals);
     ShadowPass(const ShadowPass&) = delete;
     ShadowPass& operator=(const ShadowPass&) = delete;
 
@@ -42,11 +44,13 @@ public:
     // depths, and beside them the normals of what each texel sees (shadow.frag).
     VkImageView layerArrayView() const { return depth_.view(); }
     VkImageView normalArrayView() const { return normals_.view(); }
+    bool hasNormals() const { return hasNormals_; }
     uint32_t resolution() const { return resolution_; }
 
 private:
     ShadowPass() = default;
     uint32_t resolution_ = 0;
+    bool hasNormals_ = false;
     GpuImage depth_, normals_;
     OwnedRenderPass renderPass_;
     uint32_t slotsPerRenderPass_ = 1;
@@ -65,7 +69,9 @@ private:
 inline uint32_t shadowSlotsPerRenderPass(size_t drawCount) { return uint32_t((drawCount + 15) / 16); }
 
 // Bytes one slot takes, to size batches against memory.
-inline uint64_t shadowSlotBytes(uint32_t resolution) { return 6ull * resolution * resolution * (4 + 4); }
+inline uint64_t shadowSlotBytes(uint32_t resolution, bool normals) {
+    return 6ull * resolution * resolution * (normals ? 4 + 4 : 4);
+}
 
 // A cube face's half-width in its own coordinates (sc / ma, tc / ma): one texel wider on every
 // side than the 90 degrees a cube needs, so that the 2 x 2 texels around any direction lie on

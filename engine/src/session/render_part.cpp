@@ -59,7 +59,8 @@ std::string settingsText(const RenderSettings& s) {
            " clamp-kind=" + clampKindName(s.clampKind) + " shadow-res=" + std::to_string(s.shadowResolution) +
            " camera=" + std::to_string(s.camera) + " batch=" + std::to_string(s.vplsPerBatch) +
            " interleave=" + std::to_string(s.interleave) + " vpl-placement=" + placementName(s.placement) +
-           " brdf=" + brdfModelName(s.brdf) + (s.shadowLevelsOfDetail ? "" : " shadow-lod=off");
+           " brdf=" + brdfModelName(s.brdf) + (s.shadowLevelsOfDetail ? "" : " shadow-lod=off") +
+           (s.shadowNormals ? "" : " shadow-normals=off");
 }
 
 std::string hashText(const std::string& text) {

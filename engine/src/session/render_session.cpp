@@ -136,7 +136,7 @@ uint32_t passStrideFor(uint32_t batch, const VulkanContext& ctx) {
 // uniform block the shading pass reads a pass's records from; fewer when there are few VPLs,
 // so that there are at least minPasses passes.
 uint32_t batchSizeFor(const RenderSettings& s, const VulkanContext& ctx, size_t vplCount, uint32_t minPasses) {
-    uint64_t byMemory = std::max<uint64_t>(1, (512ull << 20) / shadowSlotBytes(s.shadowResolution));
+    uint64_t byMemory = std::max<uint64_t>(1, (512ull << 20) / shadowSlotBytes(s.shadowResolution, s.shadowNormals));
     // A batch's cube array, and a framebuffer over as many of its cubes as one render pass holds.
     const VkPhysicalDeviceLimits& limits = ctx.properties().limits;
     uint64_t byLayers = std::max<uint32_t>(1, std::min(limits.maxImageArrayLayers, limits.maxFramebufferLayers) / 6);
@@ -369,7 +369,8 @@ Status RenderSession::Impl::createPasses(const std::vector<Vpl>& allVpls, const 
     cameraBuffer = std::move(*cameras);
     writeCameras();
     auto sp = ShadowPass::create(*ctx, settings.shadowResolution, batch,
-                                 shadowSlotsPerRenderPass(gpuScene->draws().size()), vplSetup->records(), passBytes);
+                                 shadowSlotsPerRenderPass(gpuScene->draws().size()), vplSetup->records(), passBytes,
+                                 settings.shadowNormals);
     if (!sp) return sp.status();
     shadow = std::move(*sp);
     // The glTF BRDF's G-buffer target and shading variant exist only when the scene (or
