@@ -9,7 +9,9 @@ file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/output)
 
 # Labels select tests by what they need: `cpu` runs on the CPU alone (no Vulkan device; these
 # also run under the sanitizers, .ci/sanitize), `cli` runs the sample executables, `gpu` renders
-# with Vulkan. `ctest -L cpu` runs the first kind; the target irad_cpu_tests builds them.
+# with Vulkan; `slow` marks the full-size extremes (Vulkan too), which skip themselves unless
+# IRAD_LONG_TESTS=1 (`IRAD_LONG_TESTS=1 ctest -L slow`, minutes). `ctest -L cpu` runs the first
+# kind; the target irad_cpu_tests builds them.
 set(IRAD_CPU_TESTS test_gltf test_gltf_extremes test_walk test_walk_surfaces test_sampling test_image test_reference
     test_animation test_environment)
 add_custom_target(irad_cpu_tests)
@@ -23,6 +25,8 @@ foreach(src ${IRAD_TEST_SOURCES})
     add_dependencies(irad_cpu_tests ${name})
   elseif(name MATCHES "^test_cli")
     set(label cli)
+  elseif(name STREQUAL "test_extremes_long")
+    set(label slow)
   else()
     set(label gpu)
   endif()
