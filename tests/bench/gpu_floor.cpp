@@ -25,6 +25,11 @@ namespace {
 
 constexpr uint32_t kMaxReps = 256;
 constexpr uint32_t kMaxLights = 64;  // floor_shade.frag's uniform blocks
+// The floor's G-buffer: position, normal, albedo.
+constexpr VkFormat kTargetFormats[3] = {VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT,
+                                        VK_FORMAT_R16G16B16A16_SFLOAT};
+// The light pass's set is read by its fragment and compute formulations.
+constexpr VkShaderStageFlags kLightStages = VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
 
 // irad's cube-face layout (shaders/shadow.vert): face f sees local r as (s.x r[a.x], s.y r[a.y])
 // with major axis s.z r[a.z], so samplerCube lookups with the local direction land on it.
@@ -330,14 +335,26 @@ Result<GpuTiming> FloorShadows::run(const Variant& v, uint32_t cubes, uint32_t r
 // Shading
 
 Result<std::unique_ptr<FloorShading>> FloorShading::create(const VulkanContext& ctx, const TriangleSoup& soup,
-                                                           const FloorShadows& shadows, const glm::mat4& clipFromWorld,
-                                                           uint32_t width, uint32_t height) {
+                                                            const FloorShadows& shadows, const glm::mat4& clipFromWorld,
+                                                            uint32_t width, uint32_t height) {
     std::unique_ptr<FloorShading> f(new FloorShading(ctx));
     if (Status s = f->work_.init(); !s) return s;
     f->width_ = width;
     f->height_ = height;
     f->clipFromWorld_ = clipFromWorld;
+    if (Status s = f->uploadGeometry(ctx, soup); !s) return s;
+    if (Status s = f->uploadLights(ctx, shadows); !s) return s;
+    if (Status s = f->createTargets(ctx); !s) return s;
+    if (Status s = f->createPasses(ctx); !s) return s;
+    if (Status s = f->bindResources(ctx, shadows); !s) return s;
+    if (Status s = f->createPipelines(ctx); !s) return s;
+    if (Status s = f->clearAccumulation(); !s) return s;
+    if (auto r = f->runGBuffer(1); !r) return r.status();
+    return f;
+}
 
+// The soup as one interleaved vertex buffer (position, normal, albedo) and its indices.
+Status FloorShading::uploadGeometry(const VulkanContext& ctx, const TriangleSoup& soup) {
     std::vector<float> interleaved;
     interleaved.reserve(soup.positions.size() * 9);
     for (size_t i = 0; i < soup.positions.size(); ++i)
@@ -345,12 +362,16 @@ Result<std::unique_ptr<FloorShading>> FloorShading::create(const VulkanContext& 
             interleaved.insert(interleaved.end(), {a->x, a->y, a->z});
     auto v = upload(ctx, interleaved.data(), interleaved.size() * 4, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
     if (!v) return v.status();
-    f->vertices_ = std::move(*v);
+    vertices_ = std::move(*v);
     auto i = upload(ctx, soup.indices.data(), soup.indices.size() * 4, VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
     if (!i) return i.status();
-    f->indices_ = std::move(*i);
-    f->indexCount_ = uint32_t(soup.indices.size());
+    indices_ = std::move(*i);
+    indexCount_ = uint32_t(soup.indices.size());
+    return {};
+}
 
+// The cubes' VPLs as the light pass's records, plain and packed in halves (LightFormulation::Half).
+Status FloorShading::uploadLights(const VulkanContext& ctx, const FloorShadows& shadows) {
     struct Light {
         glm::vec4 position, normal, tangent, bitangent, power;
     };
@@ -363,15 +384,15 @@ Result<std::unique_ptr<FloorShading>> FloorShading::create(const VulkanContext& 
                           glm::vec4(t, shadows.nearPlane()), glm::vec4(b, 0), glm::vec4(vpl.power, 0)});
     }
     if (lights.size() > kMaxLights) return Status::failure("the floor's light pass holds at most 64 lights");
-    f->lights_ = uint32_t(lights.size());
-    f->nearPlane_ = shadows.nearPlane();
-    f->invFar_ = 1.0f / shadows.farPlane();
+    lights_ = uint32_t(lights.size());
+    nearPlane_ = shadows.nearPlane();
+    invFar_ = 1.0f / shadows.farPlane();
     // Sized for the shaders' uniform blocks, which declare kMaxLights.
     lights.resize(kMaxLights, Light{});
     auto lb = upload(ctx, lights.data(), lights.size() * sizeof(Light),
                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
     if (!lb) return lb.status();
-    f->lightBuffer_ = std::move(*lb);
+    lightBuffer_ = std::move(*lb);
     // LightFormulation::Half: the frame and the power as 16-bit floats, two to a uint.
     struct PackedLight {
         glm::vec4 position;
@@ -387,21 +408,22 @@ Result<std::unique_ptr<FloorShading>> FloorShading::create(const VulkanContext& 
     }
     auto pb = upload(ctx, packed.data(), packed.size() * sizeof(PackedLight), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
     if (!pb) return pb.status();
-    f->packedLights_ = std::move(*pb);
+    packedLights_ = std::move(*pb);
+    return {};
+}
 
-    const VkFormat formats[3] = {VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT,
-                                 VK_FORMAT_R16G16B16A16_SFLOAT};
-    std::vector<VkImageView> gviews;
+// The G-buffer's three targets and depth, and the RGBA32F accumulation.
+Status FloorShading::createTargets(const VulkanContext& ctx) {
+    const uint32_t width = width_, height = height_;
     for (int t = 0; t < 3; ++t) {
         ImageDesc d;
-        d.format = formats[t];
+        d.format = kTargetFormats[t];
         d.width = width;
         d.height = height;
         d.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
         auto img = GpuImage::create(ctx, d);
         if (!img) return img.status();
-        f->targets_[t] = std::move(*img);
-        gviews.push_back(f->targets_[t].view());
+        targets_[t] = std::move(*img);
     }
     ImageDesc dd;
     dd.format = VK_FORMAT_D32_SFLOAT;
@@ -411,8 +433,7 @@ Result<std::unique_ptr<FloorShading>> FloorShading::create(const VulkanContext& 
     dd.aspect = VK_IMAGE_ASPECT_DEPTH_BIT;
     auto depth = GpuImage::create(ctx, dd);
     if (!depth) return depth.status();
-    f->depth_ = std::move(*depth);
-    gviews.push_back(f->depth_.view());
+    depth_ = std::move(*depth);
     ImageDesc ad;
     ad.format = VK_FORMAT_R32G32B32A32_SFLOAT;
     ad.width = width;
@@ -421,64 +442,80 @@ Result<std::unique_ptr<FloorShading>> FloorShading::create(const VulkanContext& 
                VK_IMAGE_USAGE_STORAGE_BIT;
     auto acc = GpuImage::create(ctx, ad);
     if (!acc) return acc.status();
-    f->accumulation_ = std::move(*acc);
+    accumulation_ = std::move(*acc);
+    return {};
+}
 
-    auto grp = createRenderPass(ctx, {formats, formats + 3}, VK_FORMAT_D32_SFLOAT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+// The G-buffer's render pass and the light pass's, which loads the accumulation and adds to it.
+Status FloorShading::createPasses(const VulkanContext& ctx) {
+    const uint32_t width = width_, height = height_;
+    std::vector<VkImageView> gviews;
+    for (const GpuImage& t : targets_) gviews.push_back(t.view());
+    gviews.push_back(depth_.view());
+    auto grp = createRenderPass(ctx, {kTargetFormats, kTargetFormats + 3}, VK_FORMAT_D32_SFLOAT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
                                 VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL);
     if (!grp) return grp.status();
-    f->gbufferPass_ = std::move(*grp);
+    gbufferPass_ = std::move(*grp);
     auto lrp = createRenderPass(ctx, {VK_FORMAT_R32G32B32A32_SFLOAT}, VK_FORMAT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL,
                                 VK_IMAGE_LAYOUT_UNDEFINED, true);
     if (!lrp) return lrp.status();
-    f->lightPass_ = std::move(*lrp);
-    auto gfb = makeFramebuffer(ctx, f->gbufferPass_.get(), gviews, width, height, 1);
+    lightPass_ = std::move(*lrp);
+    auto gfb = makeFramebuffer(ctx, gbufferPass_.get(), gviews, width, height, 1);
     if (!gfb) return gfb.status();
-    f->gbufferFb_ = std::move(*gfb);
-    auto lfb = makeFramebuffer(ctx, f->lightPass_.get(), {f->accumulation_.view()}, width, height, 1);
+    gbufferFb_ = std::move(*gfb);
+    auto lfb = makeFramebuffer(ctx, lightPass_.get(), {accumulation_.view()}, width, height, 1);
     if (!lfb) return lfb.status();
-    f->lightFb_ = std::move(*lfb);
+    lightFb_ = std::move(*lfb);
+    return {};
+}
 
+// One descriptor set for the light pass's formulations: the G-buffer, the maps in both views,
+// the lights as storage and uniform buffers, the accumulation as a storage image.
+Status FloorShading::bindResources(const VulkanContext& ctx, const FloorShadows& shadows) {
     auto sampler = createNearestSampler(ctx);
     if (!sampler) return sampler.status();
-    f->sampler_ = std::move(*sampler);
-    const VkSampler smp = f->sampler_.get();
+    sampler_ = std::move(*sampler);
+    const VkSampler smp = sampler_.get();
 
-    const VkShaderStageFlags stages = VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
     if (Status s = makeSet(ctx,
-                           {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, stages},
-                            {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, stages},
-                            {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, stages},
-                            {3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, stages},
-                            {4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stages},
-                            {5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, stages},
-                            {6, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, stages},
-                            {7, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, stages},
-                            {8, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, stages}},
-                           f->setLayout_, f->set_);
+                           {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kLightStages},
+                            {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kLightStages},
+                            {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kLightStages},
+                            {3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kLightStages},
+                            {4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kLightStages},
+                            {5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kLightStages},
+                            {6, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kLightStages},
+                            {7, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kLightStages},
+                            {8, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, kLightStages}},
+                           setLayout_, set_);
         !s)
         return s;
-    const VkDescriptorSet set = f->set_.set;
+    const VkDescriptorSet set = set_.set;
     VkDescriptorImageInfo sampled[4];  // bindings 0-2: the G-buffer; 3: the cube-map array
-    for (int t = 0; t < 3; ++t) sampled[t] = {smp, f->targets_[t].view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    for (int t = 0; t < 3; ++t) sampled[t] = {smp, targets_[t].view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     sampled[3] = {smp, shadows.cubeArrayView(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     writeImageDescriptors(ctx, set, 0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, sampled, 4);
-    VkDescriptorBufferInfo storageLights{f->lightBuffer_.handle(), 0, VK_WHOLE_SIZE};
+    VkDescriptorBufferInfo storageLights{lightBuffer_.handle(), 0, VK_WHOLE_SIZE};
     writeBufferDescriptors(ctx, set, 4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, &storageLights, 1);
     VkDescriptorImageInfo layers{smp, shadows.layerArrayView(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     writeImageDescriptors(ctx, set, 5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, &layers, 1);
-    VkDescriptorBufferInfo uniformLights[2] = {{f->lightBuffer_.handle(), 0, VK_WHOLE_SIZE},
-                                               {f->packedLights_.handle(), 0, VK_WHOLE_SIZE}};
+    VkDescriptorBufferInfo uniformLights[2] = {{lightBuffer_.handle(), 0, VK_WHOLE_SIZE},
+                                               {packedLights_.handle(), 0, VK_WHOLE_SIZE}};
     writeBufferDescriptors(ctx, set, 6, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, uniformLights, 2);
-    VkDescriptorImageInfo accumulation{VK_NULL_HANDLE, f->accumulation_.view(), VK_IMAGE_LAYOUT_GENERAL};
+    VkDescriptorImageInfo accumulation{VK_NULL_HANDLE, accumulation_.view(), VK_IMAGE_LAYOUT_GENERAL};
     writeImageDescriptors(ctx, set, 8, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, &accumulation, 1);
-    f->shadowResolution_ = shadows.resolution();
+    shadowResolution_ = shadows.resolution();
+    return {};
+}
 
+// The G-buffer pipeline and the default light pipeline (lightPipeline builds the others on demand).
+Status FloorShading::createPipelines(const VulkanContext& ctx) {
     auto gl = createPipelineLayout(ctx, {}, sizeof(glm::mat4), VK_SHADER_STAGE_VERTEX_BIT);
     if (!gl) return gl.status();
-    f->gbufferLayout_ = std::move(*gl);
-    auto ll = createPipelineLayout(ctx, {f->setLayout_.get()}, 20, stages);
+    gbufferLayout_ = std::move(*gl);
+    auto ll = createPipelineLayout(ctx, {setLayout_.get()}, 20, kLightStages);
     if (!ll) return ll.status();
-    f->lightLayout_ = std::move(*ll);
+    lightLayout_ = std::move(*ll);
 
     auto gvs = createShader(ctx, floor_gbuffer_vert, sizeof(floor_gbuffer_vert));
     auto gfs = createShader(ctx, floor_gbuffer_frag, sizeof(floor_gbuffer_frag));
@@ -493,21 +530,24 @@ Result<std::unique_ptr<FloorShading>> FloorShading::create(const VulkanContext& 
                       {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
                        {1, 0, VK_FORMAT_R32G32B32_SFLOAT, 12},
                        {2, 0, VK_FORMAT_R32G32B32_SFLOAT, 24}}};
-    gd.layout = f->gbufferLayout_.get();
-    gd.renderPass = f->gbufferPass_.get();
+    gd.layout = gbufferLayout_.get();
+    gd.renderPass = gbufferPass_.get();
     gd.colorAttachments = 3;
     gd.depthTest = true;
     gd.depthCompare = VK_COMPARE_OP_GREATER;  // reversed Z, as irad's camera
     auto gp = createGraphicsPipeline(ctx, gd);
     if (!gp) return gp.status();
-    f->gbufferPipeline_ = std::move(*gp);
-    f->lightVs_ = std::move(*fvs);
-    f->lightFs_ = std::move(*sfs);
-    if (auto lp = f->lightPipeline({}, f->lights_); !lp) return lp.status();
+    gbufferPipeline_ = std::move(*gp);
+    lightVs_ = std::move(*fvs);
+    lightFs_ = std::move(*sfs);
+    if (auto lp = lightPipeline({}, lights_); !lp) return lp.status();
+    return {};
+}
 
+Status FloorShading::clearAccumulation() {
     // The accumulation starts cleared in GENERAL; the G-buffer is filled once.
-    GpuImage& accImage = f->accumulation_;
-    if (Status s = f->work_.once([&](VkCommandBuffer cmd) {
+    GpuImage& accImage = accumulation_;
+    if (Status s = work_.once([&](VkCommandBuffer cmd) {
             transitionImage(cmd, accImage, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL,
                             VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, 0, VK_PIPELINE_STAGE_TRANSFER_BIT,
                             VK_ACCESS_TRANSFER_WRITE_BIT);
@@ -521,8 +561,7 @@ Result<std::unique_ptr<FloorShading>> FloorShading::create(const VulkanContext& 
         });
         !s)
         return s;
-    if (auto r = f->runGBuffer(1); !r) return r.status();
-    return f;
+    return {};
 }
 
 FloorShading::~FloorShading() { vkDeviceWaitIdle(work_.ctx().device()); }
@@ -577,11 +616,10 @@ void FloorShading::recordLights(VkCommandBuffer cmd, VkPipeline pipeline, bool c
         int32_t resolution;
         float nearPlane, invFar;
     } push{base, lights, int32_t(shadowResolution_), nearPlane_, invFar_};
-    const VkShaderStageFlags stages = VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
     if (compute) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, lightLayout_.get(), 0, 1, &set_.set, 0, nullptr);
-        vkCmdPushConstants(cmd, lightLayout_.get(), stages, 0, sizeof(push), &push);
+        vkCmdPushConstants(cmd, lightLayout_.get(), kLightStages, 0, sizeof(push), &push);
         vkCmdDispatch(cmd, (width_ + 7) / 8, (height_ + 7) / 8, 1);
         // The next pass reads and writes the same pixels.
         barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
@@ -596,7 +634,7 @@ void FloorShading::recordLights(VkCommandBuffer cmd, VkPipeline pipeline, bool c
     setViewport(cmd, width_, height_);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, lightLayout_.get(), 0, 1, &set_.set, 0, nullptr);
-    vkCmdPushConstants(cmd, lightLayout_.get(), stages, 0, sizeof(push), &push);
+    vkCmdPushConstants(cmd, lightLayout_.get(), kLightStages, 0, sizeof(push), &push);
     vkCmdDraw(cmd, 3, 1, 0, 0);
     vkCmdEndRenderPass(cmd);
 }

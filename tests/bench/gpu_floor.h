@@ -153,6 +153,14 @@ public:
 
 private:
     explicit FloorShading(const VulkanContext& ctx) : work_(ctx) {}
+    // create's steps, in order.
+    Status uploadGeometry(const VulkanContext& ctx, const TriangleSoup& soup);
+    Status uploadLights(const VulkanContext& ctx, const FloorShadows& shadows);
+    Status createTargets(const VulkanContext& ctx);
+    Status createPasses(const VulkanContext& ctx);
+    Status bindResources(const VulkanContext& ctx, const FloorShadows& shadows);
+    Status createPipelines(const VulkanContext& ctx);
+    Status clearAccumulation();
     Result<VkPipeline> lightPipeline(LightVariant v, uint32_t lights);
     Result<std::vector<float>> renderAndRead(uint32_t lights, LightVariant v);
     GpuWork work_;
