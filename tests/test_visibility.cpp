@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "irad/compare.h"
 #include "irad/scene.h"
@@ -13,6 +15,8 @@
 #include "scene/scene_geometry.h"
 #include "test_support.h"
 #include "lights/light_sampler.h"
+#include "scene/camera_rays.h"
+#include "scene/camera_setup.h"
 #include "scene/ray_scene.h"
 #include "walk/quasi_random_walk.h"
 
@@ -177,6 +181,126 @@ TEST(Visibility, ShadowErrorAtTheDefaultResolutionIsWithinBudget) {
     EXPECT_LE(visibilityError(cornellBox(), s, RenderSettings{}.shadowResolution), 0.03);
     s.camera = 1;
     EXPECT_LE(visibilityError(sealedRooms(), s, RenderSettings{}.shadowResolution), 0.03);
+}
+
+// A block's bottom edge, in the floor's (x, z).
+struct BaseEdge {
+    glm::vec2 a, b;
+};
+
+// The blocks' bottom edges: the edges on the floor (the bounds' lowest y) of vertical triangles
+// that stop below the top of the bounds (the room's walls reach its ceiling; a block does not).
+std::vector<BaseEdge> blockBaseEdges(const SceneGeometry& g) {
+    const float eps = 1e-3f * g.radius(), floorY = g.boundsMin().y, topY = g.boundsMax().y;
+    std::vector<BaseEdge> edges;
+    for (const PreparedInstance& inst : g.instances())
+        for (const PreparedPrimitive& prim : g.meshes()[size_t(inst.mesh)].primitives)
+            for (size_t t = 0; t < prim.triangleCount(); ++t) {
+                glm::vec3 p[3];
+                for (int k = 0; k < 3; ++k)
+                    p[k] = glm::vec3(inst.toWorld * glm::vec4(prim.positions[prim.indices[3 * t + k]], 1.0f));
+                const glm::vec3 n = glm::normalize(glm::cross(p[1] - p[0], p[2] - p[0]));
+                if (std::abs(n.y) > 1e-3f || std::max({p[0].y, p[1].y, p[2].y}) > topY - eps) continue;
+                for (int k = 0; k < 3; ++k) {
+                    const glm::vec3 a = p[k], b = p[(k + 1) % 3];
+                    if (std::abs(a.y - floorY) < eps && std::abs(b.y - floorY) < eps) edges.push_back({{a.x, a.z}, {b.x, b.z}});
+                }
+            }
+    return edges;
+}
+
+float distanceToEdges(const std::vector<BaseEdge>& edges, glm::vec2 x) {
+    float best = INFINITY;
+    for (const BaseEdge& e : edges) {
+        const glm::vec2 ab = e.b - e.a;
+        const float t = std::clamp(glm::dot(x - e.a, ab) / glm::dot(ab, ab), 0.0f, 1.0f);
+        best = std::min(best, glm::length(x - (e.a + t * ab)));
+    }
+    return best;
+}
+
+// The contact shadows under the Cornell blocks: over the floor pixels within a band along the
+// blocks' bottom edges, the render's summed radiance is within 2 % of the oracle's. Peter-panning
+// (a shadow that starts short of its occluder) shows as a band brighter than the oracle; a
+// shadow grown past its occluder's edge, as a darker one.
+//
+// The pixels: the primary ray through the pixel's centre and through its four corners (so every
+// pass's jittered sample) sees the floor; the centre's point is within the band of a block's
+// bottom edge (the blocks' vertical faces found in the scene's geometry, blockBaseEdges).
+// The band: 5 texel footprints at the typical VPL distance. A cube texel spans 2 / (res - 2) rad
+// (shade.frag), so at the scene's radius R (0.48 m; the VPLs on the walls, the ceiling and the
+// other block lie 0.2 to 0.7 m from the bases) a footprint is 3.8 mm at the default 256 texels.
+// The maps misjudge a receiver within about 3 footprints of an occluder's edge (the receiver is
+// raised one footprint; the 2 x 2 gather reaches up to two more); 5 at R covers that for VPLs up
+// to 5/3 R away, across the box. 5 x 3.8 = 18.9 mm, 3 pixels at 128 x 128 (6 mm at the blocks):
+// 86 pixels.
+// Why 2 %: the oracle shares the render's VPLs, passes, jitters, clamp and BRDF, so the
+// estimator's noise cancels exactly and the ratio is the shadow maps' bias alone (the two agree
+// to 2e-3 where nothing occludes, OracleIsTheRenderWhereNothingOccludes); the bound is the
+// requirement itself, with no allowance for noise.
+//
+// Measured (lavapipe): 0.9515 with this shade.frag, so the test fails: the band is darker than
+// the oracle, not brighter. By distance from the edge (5 mm bins, 5 to 20 mm): 0.927, 0.949,
+// 0.963; 0.96 to 0.99 out to 8 cm. It is the depth blend (behindBlend): without the corner-line
+// test the band measures 0.958, a depth slack of 3 footprints changes it to 0.957 (the blended
+// occluder is far nearer than the receiver), and it shrinks with the texel (the 5 to 20 mm bins
+// at 0.970 / 0.972 / 0.985 at 512 texels, 0.987 / 0.989 / 0.994 at 1024).
+// The receiver raised 3 footprints instead of 1 (x + n * (3.0 * footprint) in cubeVisibility)
+// measures 0.9613: raising a floor receiver does not move a standing block's contact line (the
+// block is taller than the raise); it shortens the shadows' far ends, which lie past 5 cm here
+// (1.02 to 1.04 from 55 to 100 mm), and in the band it lightens the darkening, toward the bound.
+TEST(Visibility, CornellContactShadowsMatchTheOracle) {
+    RenderSettings s;
+    s.width = s.height = 128;
+    s.paths = 64;
+    const Scene scene = cornellBox();
+    const RenderAndOracle r = renderWithOracle(scene, s);
+    ASSERT_FALSE(r.image.rgba.empty());
+    ASSERT_FALSE(r.oracle.rgba.empty());
+
+    SceneGeometry geometry(scene);
+    auto rays = RayScene::build(geometry);
+    ASSERT_TRUE(rays.ok()) << rays.message();
+    auto camera = cameraFor(geometry, s.camera);
+    ASSERT_TRUE(camera.ok()) << camera.message();
+    const CameraRays primary(*camera, s.width, s.height);
+    const std::vector<BaseEdge> edges = blockBaseEdges(geometry);
+    ASSERT_EQ(edges.size(), 8u);  // two blocks, four vertical faces each
+    const float eps = 1e-3f * geometry.radius(), floorY = geometry.boundsMin().y;
+    const float footprint = geometry.radius() * 2.0f / float(s.shadowResolution - 2);
+    const float band = 5.0f * footprint;
+    // The floor point the ray through image point (x, y) sees, as (x, z); false off the floor.
+    auto floorPoint = [&](double x, double y, glm::vec2& out) {
+        const CameraRay ray = primary.through(x, y);
+        const RayHit hit = (*rays)->intersect(ray.origin, ray.direction);
+        if (!hit.hit) return false;
+        const SurfacePoint sp = geometry.surfacePoint(hit.instance, hit.primitive, hit.triangle, hit.u, hit.v);
+        if (std::abs(sp.position.y - floorY) > eps || sp.geometricNormal.y < 0.999f) return false;
+        out = {sp.position.x, sp.position.z};
+        return true;
+    };
+    double rendered = 0, oracle = 0;
+    size_t pixels = 0;
+    for (uint32_t py = 0; py < s.height; ++py)
+        for (uint32_t px = 0; px < s.width; ++px) {
+            glm::vec2 centre, corner;
+            if (!floorPoint(px + 0.5, py + 0.5, centre) || distanceToEdges(edges, centre) > band) continue;
+            bool whole = true;
+            for (int k = 0; k < 4 && whole; ++k) whole = floorPoint(px + (k & 1), py + (k >> 1), corner);
+            if (!whole) continue;
+            const float* a = r.image.pixel(px, py);
+            const float* o = r.oracle.pixel(px, py);
+            rendered += double(a[0]) + a[1] + a[2];
+            oracle += double(o[0]) + o[1] + o[2];
+            ++pixels;
+        }
+    ASSERT_GE(pixels, 50u);
+    ASSERT_GT(oracle, 0.0);
+    const double ratio = rendered / oracle;
+    std::printf("contact band (within %.1f mm of the blocks' bases, %zu pixels): render / oracle %.4f\n", band * 1e3,
+                pixels, ratio);
+    EXPECT_GE(ratio, 0.98);
+    EXPECT_LE(ratio, 1.02);
 }
 
 }  // namespace
