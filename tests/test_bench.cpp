@@ -171,7 +171,8 @@ TEST(ReferenceCache, SecondIdenticalRequestIsACacheHit) {
 const char* kExpectedHeader =
     "kind,factor,scene,scene_hash,sampler,paths,spp,width,height,shadow_res,clamp,max_bounces,seed,vpls,levels,"
     "walk_s,shadow_s,shading_s,resolve_s,total_s,relRMSE,relRMSE_lit,relMSE,mean_ratio_r,mean_ratio_g,mean_ratio_b,"
-    "mean_ratio_lit_r,mean_ratio_lit_g,mean_ratio_lit_b,relRMSE_lit_vs_base,ref_spp,interleave,batch";
+    "mean_ratio_lit_r,mean_ratio_lit_g,mean_ratio_lit_b,relRMSE_lit_vs_base,ref_spp,interleave,batch,"
+    "visibility_relRMSE_lit";
 
 TEST(Bench, TinySweepWritesWellFormedCsvPlotAndSummary) {
     std::string cache = freshCache("bench_tiny_cache"), dir = outputPath("bench_tiny");
@@ -202,6 +203,7 @@ TEST(Bench, TinySweepWritesWellFormedCsvPlotAndSummary) {
             bool isText = std::find(textColumns.begin(), textColumns.end(), header[c]) != textColumns.end();
             if (isText) continue;
             if (header[c] == "relRMSE_lit_vs_base" && f[c].empty()) continue;  // one-factor rows only
+            if (header[c] == "visibility_relRMSE_lit" && f[c].empty()) continue;  // base, shadow-res rows
             char* end = nullptr;
             double v = std::strtod(f[c].c_str(), &end);
             EXPECT_TRUE(!f[c].empty() && *end == '\0' && std::isfinite(v)) << header[c] << " = '" << f[c] << "'";
@@ -215,6 +217,14 @@ TEST(Bench, TinySweepWritesWellFormedCsvPlotAndSummary) {
         if (f[col["factor"]] == "paths") seriesN.push_back(std::stod(f[col["paths"]]));
         if (f[col["factor"]] == "shadow-res" || f[col["factor"]] == "size" || f[col["factor"]] == "interleave") {
             EXPECT_FALSE(f[col["relRMSE_lit_vs_base"]].empty()) << lines[i];
+        }
+        // The shadow maps' error against the oracle, measured where the shadow resolution is the
+        // factor: a relative error, so above 0 (the Cornell box's blocks cast shadows) and far
+        // below 1 (the maps see the same scene).
+        if (f[col["factor"]] == "shadow-res") {
+            ASSERT_FALSE(f[col["visibility_relRMSE_lit"]].empty()) << lines[i];
+            const double v = std::stod(f[col["visibility_relRMSE_lit"]]);
+            EXPECT_TRUE(v > 0 && v < 0.5) << lines[i];
         }
         if (f[col["factor"]] == "size") {
             EXPECT_EQ(f[col["width"]], "8");

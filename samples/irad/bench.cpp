@@ -16,6 +16,8 @@
 #include "irad/compare.h"
 #include "irad/image.h"
 #include "irad/reference.h"
+#include "irad/session.h"
+#include "irad/visibility_oracle.h"
 #include "output_files.h"
 #include "plot.h"
 #include "progress_bar.h"
@@ -193,6 +195,7 @@ private:
     }
     // Renders (or finds) a point; returns its row index, or nothing when it failed (message set).
     std::optional<size_t> point(const RenderSettings& s, const std::string& factor, Image* imageOut = nullptr);
+    std::optional<double> visibilityOf(const RenderSettings& s, const Image& image);
     void pathTracerCurve();
     bool series(SamplerKind sampler);
     bool oneFactor(uint32_t paths);
@@ -263,6 +266,21 @@ std::optional<size_t> Bench::point(const RenderSettings& s, const std::string& f
     if (isBaseLike(s)) st.image = std::move(image);
     done_.emplace(k, std::move(st));
     return rows_.size() - 1;
+}
+
+// The shadow maps' error at these settings: the image against the visibility oracle of its own
+// VPLs (docs/visibility.md), which shares the estimator's noise, so the figure is their bias alone.
+std::optional<double> Bench::visibilityOf(const RenderSettings& s, const Image& image) {
+    auto session = renderer_->beginSession(scene_, s);
+    auto oracle = session ? renderVisibilityOracle(**session) : Result<Image>(session.status());
+    auto m = oracle ? compareVisibility(image, *oracle) : Result<ErrorMetrics>(oracle.status());
+    if (!m) {
+        std::fprintf(stderr, "bench: visibility at shadow-res %u not measured: %s\n", s.shadowResolution,
+                     m.message().c_str());
+        return std::nullopt;
+    }
+    std::fprintf(stderr, "bench: shadow-res %-4u visibility relRMSE_lit %.4g\n", s.shadowResolution, m->relRmseLit);
+    return m->relRmseLit;
 }
 
 void Bench::pathTracerCurve() {
@@ -353,6 +371,7 @@ bool Bench::oneFactor(uint32_t paths) {
     Image baseImage;
     auto baseRow = point(b, "base", &baseImage);
     if (!baseRow) return false;
+    if (!rows_[*baseRow].visibilityRelRmseLit) rows_[*baseRow].visibilityRelRmseLit = visibilityOf(b, baseImage);
     const BenchRow baseCopy = rows_[*baseRow];
 
     auto run = [&](const RenderSettings& s, const std::string& factor, double predicted, uint32_t divisor) {
@@ -368,6 +387,7 @@ bool Bench::oneFactor(uint32_t paths) {
         // What this factor alone changes: against the base image at the same N (the same VPLs).
         auto m = compareImages(image, divisor > 1 ? downsample(baseImage, divisor) : baseImage);
         if (m) rows_[*row].relRmseLitVsBase = m->relRmseLit;
+        if (factor == "shadow-res") rows_[*row].visibilityRelRmseLit = visibilityOf(s, image);
         return true;
     };
     for (uint32_t res : opt_.shadowResValues) {
@@ -466,10 +486,11 @@ std::string Bench::summary() {
                          r.shadowRes == base_.shadowResolution && r.clamp == double(base_.clamp) &&
                          r.width == base_.width;
         if (r.factor == "paths" && !isDefault) continue;
-        s << fmt("%-10s %s: %.3f s, relRMSE %.4g, relRMSE_lit %.4g, relMSE %.4g, mean_ratio_lit %.4f %.4f %.4f%s\n",
+        s << fmt("%-10s %s: %.3f s, relRMSE %.4g, relRMSE_lit %.4g, relMSE %.4g, mean_ratio_lit %.4f %.4f %.4f%s%s\n",
                  r.factor.c_str(), describeSettings(r).c_str(), r.totalS, r.relRmse, r.relRmseLit, r.relMse,
                  r.meanRatioLit[0], r.meanRatioLit[1], r.meanRatioLit[2],
-                 r.relRmseLitVsBase ? fmt(", vs_base %.4g", *r.relRmseLitVsBase).c_str() : "");
+                 r.relRmseLitVsBase ? fmt(", vs_base %.4g", *r.relRmseLitVsBase).c_str() : "",
+                 r.visibilityRelRmseLit ? fmt(", visibility %.4g", *r.visibilityRelRmseLit).c_str() : "");
     }
     return s.str();
 }

@@ -16,7 +16,8 @@ namespace irad::cli {
 const char* kBenchCsvHeader =
     "kind,factor,scene,scene_hash,sampler,paths,spp,width,height,shadow_res,clamp,max_bounces,seed,vpls,levels,"
     "walk_s,shadow_s,shading_s,resolve_s,total_s,relRMSE,relRMSE_lit,relMSE,mean_ratio_r,mean_ratio_g,mean_ratio_b,"
-    "mean_ratio_lit_r,mean_ratio_lit_g,mean_ratio_lit_b,relRMSE_lit_vs_base,ref_spp,interleave,batch";
+    "mean_ratio_lit_r,mean_ratio_lit_g,mean_ratio_lit_b,relRMSE_lit_vs_base,ref_spp,interleave,batch,"
+    "visibility_relRMSE_lit";
 
 namespace {
 
@@ -69,6 +70,7 @@ std::string csvLine(const BenchRow& r) {
     s += "," + std::to_string(r.refSpp);
     s += "," + std::to_string(r.interleave);
     s += "," + std::to_string(r.batch);
+    s += "," + (r.visibilityRelRmseLit ? num(*r.visibilityRelRmseLit) : std::string());
     return s;
 }
 
@@ -130,7 +132,7 @@ Result<std::vector<BenchRow>> readBenchCsv(const std::string& path) {
         };
         BenchRow r;
         double paths = 0, spp = 0, width = 0, height = 0, shadowRes = 0, maxBounces = -1, seed = 0, vpls = 0,
-               levels = 0, refSpp = 0, vsBase = NAN, interleave = 1,
+               levels = 0, refSpp = 0, vsBase = NAN, visibility = NAN, interleave = 1,
                batch = RenderSettings{}.vplsPerBatch;
         text("kind", r.kind);
         text("factor", r.factor);
@@ -165,6 +167,7 @@ Result<std::vector<BenchRow>> readBenchCsv(const std::string& path) {
         number("ref_spp", refSpp, false);
         number("interleave", interleave, false);
         number("batch", batch, false);
+        number("visibility_relRMSE_lit", visibility, false);
         if (problem.empty() && (paths < 0 || width < 1 || height < 1 || shadowRes < 0))
             problem = "negative count or empty image size";
         if (problem.empty() && !(interleave >= 1 && interleave <= 4 && interleave == std::floor(interleave)))
@@ -185,6 +188,7 @@ Result<std::vector<BenchRow>> readBenchCsv(const std::string& path) {
         r.interleave = uint32_t(interleave);
         r.batch = uint32_t(batch);
         if (!std::isnan(vsBase)) r.relRmseLitVsBase = vsBase;
+        if (!std::isnan(visibility)) r.visibilityRelRmseLit = visibility;
         rows.push_back(r);
     }
     return rows;

@@ -27,6 +27,9 @@
 //   ref_spp          samples per pixel of the converged reference
 //   interleave       --interleave tile side T (1: off; 1 when a CSV has no such column)
 //   batch            --batch, VPLs a pass (the default, 32, when a CSV has no such column)
+//   visibility_relRMSE_lit  the one-factor sweeps' base and shadow-res rows: relRMSE_lit of the
+//                    image against the visibility oracle of its own VPLs (docs/visibility.md),
+//                    the shadow maps' error alone beside relRMSE_lit's whole error
 #pragma once
 
 #include <cstdint>
@@ -54,6 +57,9 @@ struct BenchRow {
     uint64_t refSpp = 0;
     uint32_t interleave = 1;
     uint32_t batch = RenderSettings{}.vplsPerBatch;
+    // The shadow maps' error: relRMSE_lit against the visibility oracle of the same VPLs
+    // (docs/visibility.md); measured on the one-factor sweeps' base and shadow-res rows.
+    std::optional<double> visibilityRelRmseLit;
 };
 
 extern const char* kBenchCsvHeader;
