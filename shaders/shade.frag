@@ -122,8 +122,9 @@ float cubeVisibility(GpuVpl v, vec3 x, vec3 n) {
     // shadow.frag, toward the VPL), or less than a twentieth of a footprint in front of it. A
     // wall across a concave edge from the receiver has the receiver in front of it, and so lets
     // its light through; a receiver at a corner line, raised onto the plane of the wall beyond
-    // it, stays dark.
-    // The four texels at once, without a loop or a branch.
+    // it, stays dark. Without the normals (RenderSettings::shadowNormals false, a specialisation
+    // constant) every texel in front and nearer shadows, and so does that wall.
+    // The four texels at once, without a loop or a run-time branch.
     vec3 normal = vec3(dot(n, v.tangent.xyz), dot(n, v.bitangent.xyz), dot(n, v.axis.xyz));
     vec3 faceNormal = vec3(dot(face.sc, normal), dot(face.tc, normal), dot(face.ma, normal));
     float planeOffset = dot(local, normal);  // < 0: the VPL is on the plane's front side
@@ -134,7 +135,7 @@ float cubeVisibility(GpuVpl v, vec3 x, vec3 n) {
     bvec4 inFront = bvec4(uvec4(greaterThanEqual(toward, vec4(0.0))) |
                           uvec4(greaterThan(pc.nearPlane * toward, stored * planeOffset)));
     bvec4 shadows = bvec4(uvec4(nearer) & uvec4(inFront));
-    if (kShadowNormals) {  // else every such texel shadows: the band along concave edges
+    if (kShadowNormals) {
         uvec4 packedNormals = textureGather(shadowNormals, vec3((corner + 1.0) / res, 6.0 * float(v.info.y) + face.layer));
         ivec4 bits = ivec4(packedNormals);
         vec4 mx = vec4(bitfieldExtract(bits, 0, 10)), my = vec4(bitfieldExtract(bits, 10, 10));
