@@ -95,11 +95,9 @@ GpuWork::~GpuWork() {
 }
 
 Status GpuWork::init() {
-    VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-    alloc.commandPool = ctx_.commandPool();
-    alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-    alloc.commandBufferCount = 1;
-    IRAD_VK_TRY(vkAllocateCommandBuffers(ctx_.device(), &alloc, &cmd_));
+    auto cmd = ctx_.allocateCommandBuffer();
+    if (!cmd) return cmd.status();
+    cmd_ = *cmd;
     VkQueryPoolCreateInfo qp{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
     qp.queryType = VK_QUERY_TYPE_TIMESTAMP;
     qp.queryCount = 2 * kMaxReps;
@@ -107,15 +105,7 @@ Status GpuWork::init() {
     return {};
 }
 
-Status GpuWork::once(const std::function<void(VkCommandBuffer)>& record) {
-    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    IRAD_VK_TRY(vkResetCommandBuffer(cmd_, 0));
-    IRAD_VK_TRY(vkBeginCommandBuffer(cmd_, &begin));
-    record(cmd_);
-    IRAD_VK_TRY(vkEndCommandBuffer(cmd_));
-    return ctx_.submitAndWait(cmd_);
-}
+Status GpuWork::once(const std::function<void(VkCommandBuffer)>& record) { return ctx_.recordAndSubmit(cmd_, record); }
 
 Result<GpuTiming> GpuWork::time(uint32_t reps, const std::function<void(VkCommandBuffer, uint32_t)>& record) {
     reps = std::min(std::max(reps, 1u), kMaxReps);

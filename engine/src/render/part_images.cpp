@@ -11,23 +11,16 @@ struct ReadbackPush {
     uint32_t width, height, source;
 };
 
-// One command buffer from irad's pool, recorded by `record`, submitted and waited for.
+// One command buffer from irad's pool (allocated on first use), recorded by `record`,
+// submitted and waited for.
 template <class Record>
 Status runOnce(const VulkanContext& ctx, VkCommandBuffer& cmd, Record record) {
     if (!cmd) {
-        VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-        alloc.commandPool = ctx.commandPool();
-        alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-        alloc.commandBufferCount = 1;
-        IRAD_VK_TRY(vkAllocateCommandBuffers(ctx.device(), &alloc, &cmd));
+        auto allocated = ctx.allocateCommandBuffer();
+        if (!allocated) return allocated.status();
+        cmd = *allocated;
     }
-    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    IRAD_VK_TRY(vkResetCommandBuffer(cmd, 0));
-    IRAD_VK_TRY(vkBeginCommandBuffer(cmd, &begin));
-    record(cmd);
-    IRAD_VK_TRY(vkEndCommandBuffer(cmd));
-    return ctx.submitAndWait(cmd);
+    return ctx.recordAndSubmit(cmd, record);
 }
 
 }  // namespace

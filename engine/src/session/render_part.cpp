@@ -170,26 +170,14 @@ Result<Image> resolvePartOn(const VulkanContext& ctx, const RenderPart& part) {
                                        {targets[0].view(), targets[1].view(), targets[2].view(), targets[3].view()},
                                        part.interleave);
     if (!resolve) return resolve.status();
-    VkCommandBuffer cmd = VK_NULL_HANDLE;
-    VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-    alloc.commandPool = ctx.commandPool();
-    alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-    alloc.commandBufferCount = 1;
-    IRAD_VK_TRY(vkAllocateCommandBuffers(ctx.device(), &alloc, &cmd));
-    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    Status s;
-    if (VkResult r = vkBeginCommandBuffer(cmd, &begin); r != VK_SUCCESS)
-        s = Status::failure(ErrorCode::Vulkan, std::string("Vulkan: vkBeginCommandBuffer failed: ") + vkResultName(r));
-    if (s) {
-        // A complete render's resolve: scale passes / passes done = 1.
-        (*resolve)->record(cmd, 1.0f, glm::vec3(part.cameraPosition[0], part.cameraPosition[1], part.cameraPosition[2]),
+    auto cmd = ctx.allocateCommandBuffer();
+    if (!cmd) return cmd.status();
+    // A complete render's resolve: scale passes / passes done = 1.
+    Status s = ctx.recordAndSubmit(*cmd, [&](VkCommandBuffer c) {
+        (*resolve)->record(c, 1.0f, glm::vec3(part.cameraPosition[0], part.cameraPosition[1], part.cameraPosition[2]),
                            part.pixelAngle);
-        if (VkResult r = vkEndCommandBuffer(cmd); r != VK_SUCCESS)
-            s = Status::failure(ErrorCode::Vulkan, std::string("Vulkan: vkEndCommandBuffer failed: ") + vkResultName(r));
-    }
-    if (s) s = ctx.submitAndWait(cmd);
-    vkFreeCommandBuffers(ctx.device(), ctx.commandPool(), 1, &cmd);
+    });
+    vkFreeCommandBuffers(ctx.device(), ctx.commandPool(), 1, &*cmd);
     if (!s) return s;
     if (ctx.validationErrors() > 0)
         return Status::failure(ErrorCode::Vulkan, "Vulkan validation reported " + std::to_string(ctx.validationErrors()) +

@@ -389,11 +389,9 @@ Status RenderSession::Impl::createPasses(const std::vector<Vpl>& allVpls, const 
     if (!rs) return rs.status();
     resolve = std::move(*rs);
 
-    VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-    alloc.commandPool = ctx->commandPool();
-    alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-    alloc.commandBufferCount = 1;
-    IRAD_VK_TRY(vkAllocateCommandBuffers(ctx->device(), &alloc, &cmd));
+    auto allocated = ctx->allocateCommandBuffer();
+    if (!allocated) return allocated.status();
+    cmd = *allocated;
     VkQueryPoolCreateInfo qpInfo{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
     qpInfo.queryType = VK_QUERY_TYPE_TIMESTAMP;
     qpInfo.queryCount = 3 * kPassesPerSubmit;
@@ -514,14 +512,13 @@ Status RenderSession::Impl::renderPasses(uint32_t count, const ProgressCallback&
     auto start = Clock::now();
     while (done < end) {
         uint32_t n = std::min(kPassesPerSubmit, end - done);
-        VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-        begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-        IRAD_VK_TRY(vkResetCommandBuffer(cmd, 0));
-        IRAD_VK_TRY(vkBeginCommandBuffer(cmd, &begin));
-        vkCmdResetQueryPool(cmd, queryPool, 0, 3 * kPassesPerSubmit);
-        recordPassRange(cmd, done, n, true);
-        IRAD_VK_TRY(vkEndCommandBuffer(cmd));
-        if (Status s = ctx->submitAndWait(cmd); !s) return s;
+        if (Status s = ctx->recordAndSubmit(cmd,
+                                            [&](VkCommandBuffer c) {
+                                                vkCmdResetQueryPool(c, queryPool, 0, 3 * kPassesPerSubmit);
+                                                recordPassRange(c, done, n, true);
+                                            });
+            !s)
+            return s;
         std::vector<uint64_t> ts(3 * n);
         if (vkGetQueryPoolResults(ctx->device(), queryPool, 0, 3 * n, ts.size() * 8, ts.data(), 8,
                                   VK_QUERY_RESULT_64_BIT) == VK_SUCCESS) {
@@ -554,14 +551,15 @@ Status RenderSession::Impl::checkValidation() const {
 Result<Image> RenderSession::Impl::readback() {
     if (done == 0) return Status::failure(ErrorCode::InvalidSettings, "nothing rendered yet: call renderPasses first");
     auto start = Clock::now();
-    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    IRAD_VK_TRY(vkResetCommandBuffer(cmd, 0));
-    IRAD_VK_TRY(vkBeginCommandBuffer(cmd, &begin));
-    resolve->record(cmd, float(passes) / float(done), viewerPosition(camera, geometry->radius()),
-                    pixelFootprintPerDistance(camera, settings.height, geometry->radius()));
-    IRAD_VK_TRY(vkEndCommandBuffer(cmd));
-    if (Status s = ctx->submitAndWait(cmd); !s) return s;
+    if (Status s = ctx->recordAndSubmit(cmd,
+                                        [&](VkCommandBuffer c) {
+                                            resolve->record(c, float(passes) / float(done),
+                                                            viewerPosition(camera, geometry->radius()),
+                                                            pixelFootprintPerDistance(camera, settings.height,
+                                                                                      geometry->radius()));
+                                        });
+        !s)
+        return s;
     Image image = resolve->image();
     stats.resolveSeconds += secondsSince(start);
     stats.totalSeconds += secondsSince(start);

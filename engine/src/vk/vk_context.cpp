@@ -257,6 +257,26 @@ uint32_t VulkanContext::memoryType(uint32_t typeBits, VkMemoryPropertyFlags want
     return UINT32_MAX;
 }
 
+Result<VkCommandBuffer> VulkanContext::allocateCommandBuffer() const {
+    VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    alloc.commandPool = commandPool_;
+    alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    alloc.commandBufferCount = 1;
+    VkCommandBuffer cmd = VK_NULL_HANDLE;
+    IRAD_VK_TRY(vkAllocateCommandBuffers(device_, &alloc, &cmd));
+    return cmd;
+}
+
+Status VulkanContext::recordAndSubmit(VkCommandBuffer cmd, const std::function<void(VkCommandBuffer)>& record) const {
+    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    IRAD_VK_TRY(vkResetCommandBuffer(cmd, 0));
+    IRAD_VK_TRY(vkBeginCommandBuffer(cmd, &begin));
+    record(cmd);
+    IRAD_VK_TRY(vkEndCommandBuffer(cmd));
+    return submitAndWait(cmd);
+}
+
 Status VulkanContext::submitAndWait(VkCommandBuffer cmd) const {
     VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
     submit.commandBufferCount = 1;

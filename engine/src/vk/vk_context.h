@@ -7,6 +7,7 @@
 #include "vk/vk_dispatch.h"
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -55,6 +56,10 @@ public:
 
     // Submits a command buffer and waits for it.
     Status submitAndWait(VkCommandBuffer cmd) const;
+    // A primary command buffer from commandPool(); the caller frees it (vkFreeCommandBuffers).
+    Result<VkCommandBuffer> allocateCommandBuffer() const;
+    // Resets `cmd`, records it once with `record`, submits it and waits for it.
+    Status recordAndSubmit(VkCommandBuffer cmd, const std::function<void(VkCommandBuffer)>& record) const;
 
 private:
     VulkanContext() = default;
