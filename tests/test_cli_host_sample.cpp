@@ -5,8 +5,6 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <dirent.h>
-#include <set>
 #include <string>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -16,6 +14,7 @@
 using irad::test::CommandResult;
 using irad::test::contains;
 using irad::test::fileExists;
+using irad::test::filesIn;
 using irad::test::outputPath;
 using irad::test::runCommand;
 
@@ -33,16 +32,6 @@ std::string hostSample() {
 CommandResult runHostSample(const std::string& dir, const std::string& args, const std::string& env = "") {
     mkdir(dir.c_str(), 0755);
     return runCommand("cd " + dir + " && " + env + " " + hostSample() + " " + args);
-}
-
-std::set<std::string> filesIn(const std::string& dir) {
-    std::set<std::string> names;
-    if (DIR* d = opendir(dir.c_str())) {
-        while (dirent* e = readdir(d))
-            if (e->d_name[0] != '.') names.insert(e->d_name);
-        closedir(d);
-    }
-    return names;
 }
 
 TEST(CliHostSample, HelpPrintsTheUsageAndWritesNothing) {
