@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "environment/environment_light.h"
+#include "lights/glossy_sampling.h"
 #include "lights/light_sampler.h"
 #include "scene/brdf_model.h"
 
@@ -66,30 +67,14 @@ glm::vec3 PathTracer::reflectance(const Vertex& x, glm::vec3 wi) const {
 
 float PathTracer::bsdfPdf(const Vertex& x, glm::vec3 wi, float cosX) const {
     if (!x.glossy) return cosX * kInvPi;
-    float pdf = (1.0f - x.specularChance) * std::max(0.0f, cosX) * kInvPi;
-    if (x.specularChance > 0)
-        pdf += x.specularChance * brdf::visibleNormalPdf(x.surface, x.shadingNormal, x.toViewer, wi);
-    return pdf;
+    return glossyMixturePdf(x.surface, x.shadingNormal, x.toViewer, x.specularChance, wi, cosX);
 }
 
-// One-sample mixture of the GGX visible normals and the cosine; weight = f cos / pdf of the
-// mixture (the balance of the two lobes, not just the chosen one's ratio).
+// The glossy mixture's direction (lights/glossy_sampling.h); weight = f cos / pdf.
 bool PathTracer::sampleGlossy(const Vertex& x, Pcg32& rng, glm::vec3& wi, glm::vec3& weight, float& pdf) const {
-    double pick = rng.nextDouble(), u0 = rng.nextDouble(), u1 = rng.nextDouble();
-    const glm::vec3 n = x.shadingNormal;
-    if (pick < x.specularChance) {
-        brdf::Frame frame(n);
-        glm::vec3 h = frame.toWorld(brdf::sampleVisibleNormal(frame.toLocal(x.toViewer), x.surface.alpha, float(u0),
-                                                              float(u1)));
-        wi = 2.0f * glm::dot(x.toViewer, h) * h - x.toViewer;
-        float len = glm::length(wi);
-        if (!(len > 0)) return false;
-        wi /= len;
-    } else {
-        wi = cosineDirection(n, u0, u1);
-    }
+    if (!sampleGlossyMixture(x.surface, x.shadingNormal, x.toViewer, x.specularChance, rng, wi)) return false;
     if (!canReceiveFrom(x, wi)) return false;
-    float cosX = glm::dot(n, wi);
+    float cosX = glm::dot(x.shadingNormal, wi);
     pdf = bsdfPdf(x, wi, cosX);
     if (!(pdf > 0)) return false;
     weight = reflectance(x, wi) * (cosX / pdf);

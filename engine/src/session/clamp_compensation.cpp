@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "lights/glossy_sampling.h"
 #include "lights/light_sampler.h"
 #include "scene/brdf_model.h"
 #include "session/traced_vpl_light.h"
@@ -70,22 +71,10 @@ bool ClampCompensation::sampleDirection(const Vertex& x, Pcg32& rng, glm::vec3& 
         wi = cosineDirection(n, u0, u1);
         weight = x.albedo;  // f cos / pdf = rho
     } else {
-        double pick = rng.nextDouble(), u0 = rng.nextDouble(), u1 = rng.nextDouble();
-        if (pick < x.specularChance) {
-            brdf::Frame frame(n);
-            glm::vec3 h = frame.toWorld(
-                brdf::sampleVisibleNormal(frame.toLocal(x.toViewer), x.surface.alpha, float(u0), float(u1)));
-            wi = 2.0f * glm::dot(x.toViewer, h) * h - x.toViewer;
-            float len = glm::length(wi);
-            if (!(len > 0)) return false;
-            wi /= len;
-        } else {
-            wi = cosineDirection(n, u0, u1);
-        }
+        if (!sampleGlossyMixture(x.surface, n, x.toViewer, x.specularChance, rng, wi)) return false;
         float cosX = glm::dot(n, wi);
         if (!(cosX > 0)) return false;
-        float pdf = (1.0f - x.specularChance) * cosX * kInvPi;
-        if (x.specularChance > 0) pdf += x.specularChance * brdf::visibleNormalPdf(x.surface, n, x.toViewer, wi);
+        float pdf = glossyMixturePdf(x.surface, n, x.toViewer, x.specularChance, wi, cosX);
         if (!(pdf > 0)) return false;
         weight = brdf::evaluate(x.surface, n, x.toViewer, wi) * (cosX / pdf);
     }
