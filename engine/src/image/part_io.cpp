@@ -22,6 +22,7 @@
 #include <OpenEXR/ImfVersion.h>
 
 #include "irad/shard.h"
+#include "util/hex.h"
 
 namespace irad {
 namespace {
@@ -35,12 +36,6 @@ std::string oneLine(std::string s) {
         if (c == '\n' || c == '\r') c = ' ';
     while (!s.empty() && s.back() == ' ') s.pop_back();
     return s;
-}
-
-std::string hex64(uint64_t v) {
-    char buf[17];
-    std::snprintf(buf, sizeof buf, "%016" PRIx64, v);
-    return buf;
 }
 
 std::string floatText(float v) {

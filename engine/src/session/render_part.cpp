@@ -10,15 +10,10 @@
 #include "irad_engine_version.h"
 #include "render/part_images.h"
 #include "session/render_session_impl.h"
+#include "util/hex.h"
 
 namespace irad {
 namespace {
-
-std::string hex64(uint64_t v) {
-    char buf[17];
-    std::snprintf(buf, sizeof buf, "%016" PRIx64, v);
-    return buf;
-}
 
 std::string number(double v) {
     char buf[32];
